@@ -1,0 +1,3 @@
+//! # texture — texture maps for stipple
+//!
+//! (Being built: image readers, MIP maps, filtered lookups, environment maps, MakeTexture.)
