@@ -206,9 +206,8 @@ pub struct ObjectImage {
     covered: bool,
     clipper: GridClipper,
     banding: Banding,
-    /// Scratch for serial sends: per-point flags, coverage pieces.
-    flags: Vec<u8>,
-    pieces: Vec<bands::CovPiece>,
+    /// Scratch for serial sends: one point's filter factors.
+    factors: splat::Factors,
 }
 
 impl ObjectImage {
@@ -249,8 +248,7 @@ impl ObjectImage {
             covered: false,
             clipper: GridClipper::default(),
             banding: Banding::default(),
-            flags: Vec::new(),
-            pieces: Vec::new(),
+            factors: splat::Factors::default(),
         })
     }
 
@@ -576,8 +574,9 @@ pub(crate) fn square_overlap(c1: [f32; 2], s1: f32, c2: [f32; 2], s2: f32) -> f3
 }
 
 mod bands;
+mod splat;
 
-pub use bands::Banding;
+pub use bands::{BAND_ROWS, Banding};
 
 #[cfg(test)]
 mod tests;
