@@ -14,26 +14,49 @@
 //! - [`ShaderLibrary`]: builds shaders from the graphics state's `ri::Shader` and
 //!   `ri::Light` with the spec's defaults, warns once about unknown shaders and parameters,
 //!   and caches textures for the render.
-//! - Built in: surfaces `constant`, `matte`, `plastic`, `defaultsurface` and the thesis's
-//!   `texture_mapper`; lights `ambientlight`, `distantlight`, `pointlight`.
+//! - [`DisplacementShader`], [`VolumeShader`] and [`ImagerShader`]: the other shader
+//!   kinds, batch-based like the surface: displacement moves P and N before shading,
+//!   volume shaders (Atmosphere, Interior, Exterior) change Ci and Oi after it, imagers
+//!   rewrite the finished image's colour and alpha.
+//! - Built in, every standard shader of RISpec 3.2 Appendix A with the spec's formulas:
+//!   surfaces `constant`, `matte`, `metal`, `shinymetal`, `plastic`, `paintedplastic`
+//!   (plus `defaultsurface` and the thesis's `texture_mapper`); lights `ambientlight`,
+//!   `distantlight`, `pointlight`, `spotlight` (area lights approximated); displacement
+//!   `bumpy`; volumes `fog`, `depthcue`; imager `background`.
 //!
 //! [`motif`] makes the stand-ins for the thesis's two texture maps.
 
 pub mod batch;
+pub mod bumpy;
+pub mod displacement;
+pub mod environment;
+pub mod imager;
 pub mod library;
 pub mod light;
 pub mod lights;
+pub mod metal;
 pub mod motif;
+pub mod paintedplastic;
 pub mod params;
+pub mod spotlight;
 pub mod standard;
 pub mod surface;
 pub mod texture;
 pub mod texture_mapper;
+pub mod volume;
 
 pub use batch::{
     BatchError, OutputBuffer, PrimVar, ShadingBatch, ShadingInput, ShadingOutput, V3, V3Mut,
 };
-pub use library::{LIGHTS, SURFACES, ShaderLibrary, lights, surface};
+pub use displacement::{
+    DisplacementBuffer, DisplacementInput, DisplacementOutput, DisplacementShader, StDerivatives,
+    displace,
+};
+pub use imager::{ImagerPixels, ImagerShader, apply_rgba};
+pub use library::{
+    DISPLACEMENTS, IMAGERS, LIGHTS, SURFACES, ShaderLibrary, VOLUMES, lights, surface,
+};
 pub use light::{Emission, Illuminance, LightInput, LightOut, LightShader};
 pub use surface::{SurfaceShader, faceforward, shade};
 pub use texture::{Texture, TextureCache, TextureError, TextureSearch};
+pub use volume::{VolumeInput, VolumeShader, attenuate};

@@ -1,43 +1,76 @@
 //! Building shaders from the graphics state: a `ri::Shader` (name, typed parameters, space)
-//! in, a ready [`SurfaceShader`] or [`LightShader`] out.
+//! in, a ready [`SurfaceShader`], [`LightShader`], [`DisplacementShader`],
+//! [`VolumeShader`] or [`ImagerShader`] out.
 //!
 //! One [`ShaderLibrary`] serves one render. It owns the texture cache (so a texture is read
 //! once however many primitives use it) and remembers which warnings it has given (so a
 //! misspelt parameter on a shader shared by 10,000 primitives is reported once, at the
 //! location it was written). Construction never fails: an unknown surface warns and
 //! becomes the default surface, as the spec asks; an unknown light warns and lights
-//! nothing; a missing texture warns and reads as white.
+//! nothing; an unknown displacement, volume or imager shader warns and is left out; a
+//! missing texture warns and is treated as the shader's documentation says.
+//!
+//! Area lights. RISpec 3.2 lets an implementation approximate `AreaLightSource`; here an
+//! area light is its shader evaluated as an ordinary light at its coordinate system, with
+//! no regard to the geometry that follows it (which is still rendered). The name
+//! `"arealight"` (`intensity`, `lightcolor`, the usual area-light shader of renderers that
+//! have them) becomes a point light at the shader-space origin. Either way the
+//! approximation is warned about once per shader name.
 
 use std::collections::HashSet;
 use std::sync::{Arc, Mutex};
 
-use glam::DMat4;
+use glam::{DMat4, Mat3};
 
+use crate::bumpy::Bumpy;
+use crate::displacement::DisplacementShader;
+use crate::imager::{Background, ImagerShader};
 use crate::light::LightShader;
 use crate::lights::{AmbientLight, DistantLight, PointLight};
+use crate::metal::{Metal, ShinyMetal};
+use crate::paintedplastic::PaintedPlastic;
 use crate::params::{Params, Warning};
+use crate::spotlight::SpotLight;
 use crate::standard::{Constant, DefaultSurface, Matte, Plastic};
 use crate::surface::SurfaceShader;
 use crate::texture::{Texture, TextureCache, TextureSearch};
 use crate::texture_mapper::TextureMapper;
+use crate::volume::{DepthCue, Fog, VolumeShader};
+
+mod kinds;
 
 /// The surfaces built in, by name.
 pub const SURFACES: &[&str] = &[
     "constant",
     "matte",
+    "metal",
+    "shinymetal",
     "plastic",
+    "paintedplastic",
     "defaultsurface",
     "texture_mapper",
 ];
 
-/// The lights built in, by name.
-pub const LIGHTS: &[&str] = &["ambientlight", "distantlight", "pointlight"];
+/// The lights built in, by name (each also serves as an area light's shader, and so does
+/// `"arealight"`).
+pub const LIGHTS: &[&str] = &["ambientlight", "distantlight", "pointlight", "spotlight"];
+
+/// The displacement shaders built in, by name.
+pub const DISPLACEMENTS: &[&str] = &["bumpy"];
+
+/// The volume shaders (Atmosphere, Interior, Exterior) built in, by name.
+pub const VOLUMES: &[&str] = &["fog", "depthcue"];
+
+/// The imager shaders built in, by name.
+pub const IMAGERS: &[&str] = &["background"];
 
 /// The shaders and textures of one render.
 #[derive(Debug, Default)]
 pub struct ShaderLibrary {
     textures: TextureCache,
     warned: Mutex<HashSet<String>>,
+    /// Camera → world for directions (shinymetal's `vtransform("world", D)`).
+    camera_to_world: Mat3,
 }
 
 impl ShaderLibrary {
@@ -46,7 +79,21 @@ impl ShaderLibrary {
         ShaderLibrary {
             textures: TextureCache::new(search),
             warned: Mutex::new(HashSet::new()),
+            camera_to_world: Mat3::IDENTITY,
         }
+    }
+
+    /// The library with the camera of the render (`options.world_to_camera`), which
+    /// "world" space lookups (shinymetal's environment) need. Without it, world space is
+    /// taken to be camera space; a matrix that cannot be inverted is ignored likewise.
+    pub fn with_world_to_camera(mut self, world_to_camera: DMat4) -> ShaderLibrary {
+        let det = world_to_camera.determinant();
+        self.camera_to_world = if det.is_finite() && det != 0.0 {
+            glam::DMat3::from_mat4(world_to_camera.inverse()).as_mat3()
+        } else {
+            Mat3::IDENTITY
+        };
+        self
     }
 
     pub fn textures(&self) -> &TextureCache {
@@ -85,7 +132,10 @@ impl ShaderLibrary {
         let built: Arc<dyn SurfaceShader> = match shader.name.as_str() {
             "constant" => Arc::new(Constant),
             "matte" => Arc::new(Matte::from_params(&mut p)),
+            "metal" => Arc::new(Metal::from_params(&mut p, "metal")),
+            "shinymetal" => Arc::new(self.shinymetal(&mut p)),
             "plastic" => Arc::new(Plastic::from_params(&mut p)),
+            "paintedplastic" => Arc::new(self.paintedplastic(&mut p)),
             "defaultsurface" => Arc::new(DefaultSurface::from_params(&mut p)),
             "texture_mapper" => Arc::new(self.texture_mapper(&mut p)),
             other => {
@@ -106,40 +156,84 @@ impl ShaderLibrary {
         built
     }
 
-    fn texture_mapper(&self, p: &mut Params<'_>) -> TextureMapper {
-        let ka = p.float("Ka", 1.0);
-        let kd = p.float("Kd", 1.0);
-        let mapname = p.string("mapname").unwrap_or("").to_owned();
-        let texture = if mapname.is_empty() {
-            p.warn(
-                "texture_mapper: no mapname".into(),
-                "surface shader \"texture_mapper\" has no \"mapname\"; the surface is white".into(),
-            );
-            Arc::new(Texture::white())
-        } else {
-            match self.textures.get(&mapname) {
-                (Ok(t), _) => t,
-                (Err(e), first) => {
-                    if first {
-                        p.warn(
-                            format!("texture {mapname}"),
-                            format!("texture_mapper: {e}; the texture is white"),
-                        );
-                    }
-                    Arc::new(Texture::white())
+    /// The texture named by string parameter `param`, if one is named and can be loaded;
+    /// a failure warns once, saying `consequence`.
+    fn optional_texture(
+        &self,
+        p: &mut Params<'_>,
+        shader: &str,
+        param: &str,
+        consequence: &str,
+    ) -> (String, Option<Arc<Texture>>) {
+        let name = p.string(param).unwrap_or("").to_owned();
+        if name.is_empty() {
+            return (name, None);
+        }
+        match self.textures.get(&name) {
+            (Ok(t), _) => (name, Some(t)),
+            (Err(e), first) => {
+                if first {
+                    p.warn(
+                        format!("texture {name}"),
+                        format!("{shader}: {e}; {consequence}"),
+                    );
                 }
+                (name, None)
             }
-        };
-        TextureMapper {
-            ka,
-            kd,
-            mapname,
+        }
+    }
+
+    fn shinymetal(&self, p: &mut Params<'_>) -> ShinyMetal {
+        let metal = Metal::from_params(p, "shinymetal");
+        let kr = p.float("Kr", 1.0);
+        let (texturename, environment) = self.optional_texture(
+            p,
+            "shinymetal",
+            "texturename",
+            "the reflection (Kr) term is 0",
+        );
+        ShinyMetal {
+            metal,
+            kr,
+            texturename,
+            environment,
+            camera_to_world: self.camera_to_world,
+        }
+    }
+
+    fn paintedplastic(&self, p: &mut Params<'_>) -> PaintedPlastic {
+        let plastic = PaintedPlastic::plastic_params(p);
+        let (texturename, texture) =
+            self.optional_texture(p, "paintedplastic", "texturename", "the texture is white");
+        PaintedPlastic {
+            plastic,
+            texturename,
             texture,
         }
     }
 
+    fn texture_mapper(&self, p: &mut Params<'_>) -> TextureMapper {
+        let ka = p.float("Ka", 1.0);
+        let kd = p.float("Kd", 1.0);
+        let named = p.string("mapname").is_some_and(|m| !m.is_empty());
+        if !named {
+            p.warn(
+                "texture_mapper: no mapname".into(),
+                "surface shader \"texture_mapper\" has no \"mapname\"; the surface is white".into(),
+            );
+        }
+        let (mapname, texture) =
+            self.optional_texture(p, "texture_mapper", "mapname", "the texture is white");
+        TextureMapper {
+            ka,
+            kd,
+            mapname,
+            texture: texture.unwrap_or_else(|| Arc::new(Texture::white())),
+        }
+    }
+
     /// The light shaders for a primitive's active lights, in order. A light that is not
-    /// built in (or an area light, not yet supported) warns once and is left out.
+    /// built in warns once and is left out; an area light is approximated (module docs).
     pub fn lights(
         &self,
         lights: &[Arc<ri::Light>],
@@ -158,25 +252,14 @@ impl ShaderLibrary {
         warn: &mut dyn FnMut(String),
     ) -> Option<Arc<dyn LightShader>> {
         let shader = &light.shader;
-        if light.area {
-            self.warn_once(
-                Warning {
-                    key: format!("area light {}", shader.name),
-                    message: format!(
-                        "area light \"{}\": area lights are not supported yet; it lights nothing",
-                        shader.name
-                    ),
-                },
-                warn,
-            );
-            return None;
-        }
         let to_camera: DMat4 = shader.to_camera;
         let mut p = Params::new("light", shader);
         let built: Arc<dyn LightShader> = match shader.name.as_str() {
             "ambientlight" => Arc::new(AmbientLight::from_params(&mut p)),
             "distantlight" => Arc::new(DistantLight::from_params(&mut p, to_camera)),
             "pointlight" => Arc::new(PointLight::from_params(&mut p, to_camera)),
+            "spotlight" => Arc::new(SpotLight::from_params(&mut p, to_camera)),
+            "arealight" if light.area => Arc::new(PointLight::from_params(&mut p, to_camera)),
             other => {
                 self.warn_once(
                     Warning {
@@ -191,6 +274,23 @@ impl ShaderLibrary {
                 return None;
             }
         };
+        if light.area {
+            let how = if shader.name == "arealight" {
+                "a point light at its coordinate system's origin"
+            } else {
+                "an ordinary light"
+            };
+            self.warn_once(
+                Warning {
+                    key: format!("area light {}", shader.name),
+                    message: format!(
+                        "area light \"{}\" is approximated by {how}; its geometry does not shape the light",
+                        shader.name
+                    ),
+                },
+                warn,
+            );
+        }
         self.report(p.finish(), warn);
         Some(built)
     }

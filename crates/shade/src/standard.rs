@@ -37,7 +37,7 @@ use crate::params::Params;
 use crate::surface::{SurfaceShader, at, checked_len, mut3, nf, view_dir, view3, zeros3};
 
 /// Writes `Oi = Os` for every point.
-fn copy_os(input: &ShadingInput<'_>, out: &mut ShadingOutput<'_>) {
+pub(crate) fn copy_os(input: &ShadingInput<'_>, out: &mut ShadingOutput<'_>) {
     for (o, os) in out.oi.iter_mut().zip(input.os) {
         for (o, os) in o.iter_mut().zip(os) {
             *o = *os;
@@ -156,23 +156,65 @@ impl Default for Plastic {
 /// value has no meaning.
 const MIN_ROUGHNESS: f32 = 1e-4;
 
+/// The `roughness` parameter of surface `shader`, raised to [`MIN_ROUGHNESS`] (with a
+/// warning) when it is not positive.
+pub(crate) fn roughness(p: &mut Params<'_>, shader: &str, default: f32) -> f32 {
+    let roughness = p.float("roughness", default);
+    if roughness < MIN_ROUGHNESS {
+        p.warn(
+            format!("{shader}: roughness"),
+            format!("surface shader \"{shader}\": roughness {roughness} is not positive; {MIN_ROUGHNESS} is used"),
+        );
+        return MIN_ROUGHNESS;
+    }
+    roughness
+}
+
 impl Plastic {
     pub(crate) fn from_params(p: &mut Params<'_>) -> Plastic {
         let d = Plastic::default();
-        let mut roughness = p.float("roughness", d.roughness);
-        if roughness < MIN_ROUGHNESS {
-            p.warn(
-                "plastic: roughness".into(),
-                format!("surface shader \"plastic\": roughness {roughness} is not positive; {MIN_ROUGHNESS} is used"),
-            );
-            roughness = MIN_ROUGHNESS;
-        }
+        let roughness = roughness(p, "plastic", d.roughness);
         Plastic {
             ks: p.float("Ks", d.ks),
             kd: p.float("Kd", d.kd),
             ka: p.float("Ka", d.ka),
             roughness,
             specularcolor: Vec3::from(p.color("specularcolor", [1.0; 3])),
+        }
+    }
+}
+
+impl Plastic {
+    /// Plastic's formula with `Cs` multiplied by `tint` where one is given (paintedplastic's
+    /// texture colour).
+    pub(crate) fn shade_tinted(
+        &self,
+        input: &ShadingInput<'_>,
+        lights: &[Arc<dyn LightShader>],
+        tint: Option<&[Vec<f32>; 3]>,
+        out: &mut ShadingOutput<'_>,
+    ) {
+        let Some(n) = checked_len(input, out) else {
+            return;
+        };
+        if tint.is_some_and(|t| t.iter().any(|c| c.len() != n)) {
+            return;
+        }
+        let illum = Illuminance::gather(lights, input.p);
+        let nf = nf(input);
+        let (amb, diff) = ambient_diffuse(&nf, &illum);
+        let v = view_dir(input);
+        let mut spec = zeros3(n);
+        illum.specular(view3(&nf), view3(&v), self.roughness, mut3(&mut spec));
+        copy_os(input, out);
+        let sc = self.specularcolor.to_array();
+        for c in 0..3 {
+            let ci = out.ci[c].iter_mut().zip(input.os[c]).zip(input.cs[c]);
+            let lit = amb[c].iter().zip(&diff[c]).zip(&spec[c]);
+            for (k, (((ci, os), cs), ((a, d), s))) in ci.zip(lit).enumerate() {
+                let cs = tint.map_or(*cs, |t| cs * t[c][k]);
+                *ci = os * (cs * (self.ka * a + self.kd * d) + sc[c] * self.ks * s);
+            }
         }
     }
 }
@@ -188,24 +230,7 @@ impl SurfaceShader for Plastic {
         lights: &[Arc<dyn LightShader>],
         out: &mut ShadingOutput<'_>,
     ) {
-        let Some(n) = checked_len(input, out) else {
-            return;
-        };
-        let illum = Illuminance::gather(lights, input.p);
-        let nf = nf(input);
-        let (amb, diff) = ambient_diffuse(&nf, &illum);
-        let v = view_dir(input);
-        let mut spec = zeros3(n);
-        illum.specular(view3(&nf), view3(&v), self.roughness, mut3(&mut spec));
-        copy_os(input, out);
-        let sc = self.specularcolor.to_array();
-        for c in 0..3 {
-            let ci = out.ci[c].iter_mut().zip(input.os[c]).zip(input.cs[c]);
-            let lit = amb[c].iter().zip(&diff[c]).zip(&spec[c]);
-            for (((ci, os), cs), ((a, d), s)) in ci.zip(lit) {
-                *ci = os * (cs * (self.ka * a + self.kd * d) + sc[c] * self.ks * s);
-            }
-        }
+        self.shade_tinted(input, lights, None, out);
     }
 }
 

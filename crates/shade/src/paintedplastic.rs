@@ -1,0 +1,72 @@
+//! The spec's `paintedplastic` (RISpec 3.2 Appendix A): plastic whose surface colour is
+//! multiplied by a texture map at (s, t).
+//!
+//! ```text
+//! surface paintedplastic(float Ka = 1, Kd = .5, Ks = .5, roughness = .1;
+//!                        color specularcolor = 1; string texturename = "") {
+//!     normal Nf = faceforward(normalize(N), I); vector V = -normalize(I);
+//!     Oi = Os;
+//!     Ci = Os * (Cs * color texture(texturename, s, t) * (Ka*ambient() + Kd*diffuse(Nf))
+//!                + specularcolor * Ks*specular(Nf, V, roughness)); }
+//! ```
+//!
+//! With no `texturename` the texture factor is 1 (Pixar's `paintedplastic.sl` writes
+//! `Ct = 1` for that case), so the shader is plastic; a named texture that cannot be
+//! loaded warns once and also reads as 1 (white), as texture_mapper's does.
+
+use std::sync::Arc;
+
+use crate::batch::{ShadingInput, ShadingOutput};
+use crate::light::LightShader;
+use crate::params::Params;
+use crate::standard::{Plastic, roughness};
+use crate::surface::{SurfaceShader, checked_len, mut3, zeros3};
+use crate::texture::Texture;
+
+/// `paintedplastic`: plastic with `Cs · texture(texturename, s, t)` as the surface colour.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PaintedPlastic {
+    pub plastic: Plastic,
+    /// The `texturename` as given (for diagnostics).
+    pub texturename: String,
+    /// The map, `None` when none was named or it could not be loaded (a factor of 1).
+    pub texture: Option<Arc<Texture>>,
+}
+
+impl PaintedPlastic {
+    /// Plastic's own parameters (the texture is the library's to resolve).
+    pub(crate) fn plastic_params(p: &mut Params<'_>) -> Plastic {
+        let d = Plastic::default();
+        Plastic {
+            ks: p.float("Ks", d.ks),
+            kd: p.float("Kd", d.kd),
+            ka: p.float("Ka", d.ka),
+            roughness: roughness(p, "paintedplastic", d.roughness),
+            specularcolor: p.color("specularcolor", [1.0; 3]).into(),
+        }
+    }
+}
+
+impl SurfaceShader for PaintedPlastic {
+    fn name(&self) -> &str {
+        "paintedplastic"
+    }
+
+    fn shade(
+        &self,
+        input: &ShadingInput<'_>,
+        lights: &[Arc<dyn LightShader>],
+        out: &mut ShadingOutput<'_>,
+    ) {
+        let Some(texture) = self.texture.as_deref() else {
+            self.plastic.shade_tinted(input, lights, None, out);
+            return;
+        };
+        let Some(n) = checked_len(input, out) else {
+            return;
+        };
+        let mut tint = zeros3(n);
+        texture.lookup_batch(input.s, input.t, mut3(&mut tint));
+        self.plastic.shade_tinted(input, lights, Some(&tint), out);
+    }
+}
