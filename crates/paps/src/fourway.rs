@@ -158,12 +158,15 @@ fn pass3(chunk: &[Span<'_>], p1: &Pass1, splitting: &[u64], shader: &impl PointS
         .count();
     let mut queue = Geo::with_capacity(5 * n_shade);
     let mut m = 0;
-    for f in &p1.fate {
+    for (f, (cells, k)) in p1.fate.iter().zip(pieces(chunk)) {
         match f {
             Fate::Culled => continue,
             Fate::Split { shade: true } => {
+                // The midpoints become corners of the four children: their spacing.
+                let r = cells.rect(k);
+                let spacing = (0.5 * (r.u1 - r.u0), 0.5 * (r.v1 - r.v0));
                 for q in 0..5 {
-                    queue.push_from(&p1.mids, m + q);
+                    queue.push_from(&p1.mids, m + q, spacing);
                 }
             }
             _ => {}

@@ -105,6 +105,23 @@ pub struct ShadeIn<'a> {
     pub z: &'a [f32],
     /// Front-facing flag.
     pub front: &'a [bool],
+    /// The u spacing of each point (RISpec's `du`): the u-extent of the shading cell the
+    /// point was shaded for, so that a shader can filter what it samples over the
+    /// distance to the next shaded point. Exactly:
+    /// - a point of an optimised dice's shading lattice (`mu` shading intervals over
+    ///   `[u0, u1]`): `(u1 − u0) / mu`, times the row's stride where the row is shaded
+    ///   sparsely (see [`optimised`](crate::optimised), "Uneven rows": the u-distance to
+    ///   the next point shaded on its row, to the previous one for the row's last point);
+    /// - a midpoint shaded when a piece splits (both adaptive modes): the u-extent of the
+    ///   children it becomes a corner of (half the piece's where the split is across u,
+    ///   the piece's own where it is not);
+    /// - the root's four corners (shaded before anything is known of the primitive): 1;
+    /// - the uniform sampler's `nu × nv` grid: `1 / (nu − 1)`.
+    pub du: &'a [f64],
+    /// The v spacing of each point (RISpec's `dv`), by the same rules along v: a dice's
+    /// `(v1 − v0) / mv`, a split's children's v-extent, 1 for the root's corners, the
+    /// uniform grid's `1 / (nv − 1)`.
+    pub dv: &'a [f64],
 }
 
 /// Output slices of [`PointShader::shade`].

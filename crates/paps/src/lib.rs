@@ -54,6 +54,7 @@ pub mod measure;
 pub mod optimised;
 pub mod options;
 mod root;
+mod rows;
 mod soa;
 pub mod stats;
 pub mod test_sink;

@@ -44,6 +44,7 @@ use crate::lattice::{self, Dims};
 use crate::measure::{self, A, B, C, CHANNELS, D, E, F, G, H, I};
 use crate::options::{Options, Spacings};
 use crate::root::root;
+use crate::rows;
 use crate::soa::{Cells, Geo, Point, push_sent, reserve_coverage, reserve_points};
 use crate::stats::Stats;
 
@@ -258,6 +259,17 @@ fn chunk(
         }
     }
     grid.map(surface);
+    // Which shading points each row shades (see `rows`: uneven rows shade sparsely).
+    let mut picked = Vec::with_capacity(n_grid);
+    for p in &plans {
+        if let Kind::Dice { nu, ru, .. } = p.kind {
+            let gw = (nu / ru) as usize + 1;
+            for row in (p.grid..p.grid + n_rows(p.kind) * gw).step_by(gw) {
+                let q = row..row + gw;
+                rows::pick_row(&grid.x[q.clone()], &grid.y[q], sp.shading, &mut picked);
+            }
+        }
+    }
     let mut edge = Geo::with_capacity(n_edge);
     for p in &plans {
         if let Kind::Dice { nu, nv, ru, rv } = p.kind {
@@ -287,20 +299,34 @@ fn chunk(
                 sv,
                 shade: true,
             } => {
+                // The new points become corners of the children: their spacing.
+                let r = p.cells.rect(p.k);
+                let half = |yes: bool| if yes { 0.5 } else { 1.0 };
+                let spacing = ((r.u1 - r.u0) * half(su), (r.v1 - r.v0) * half(sv));
                 for q in new_points(su, sv) {
-                    queue.push_from(&mids, p.mid + q - E);
+                    queue.push_from(&mids, p.mid + q - E, spacing);
                 }
             }
             Kind::Dice { nu, nv, ru, rv } => {
                 let d = Dims { nu, nv, ru, rv };
                 let r = p.cells.rect(p.k);
-                let mut g = p.grid;
-                for l in (0..=nv).step_by(rv as usize) {
-                    for k in (0..=nu).step_by(ru as usize) {
-                        if !is_corner(k, l, nu, nv) && needs_colour(k, l, &d, &r) {
-                            queue.push_from(&grid, g);
+                let (mu, mv) = d.shading();
+                let gw = mu as usize + 1;
+                let (du, dv) = ((r.u1 - r.u0) / f64::from(mu), (r.v1 - r.v0) / f64::from(mv));
+                for ll in 0..=mv {
+                    let row = p.grid + ll as usize * gw;
+                    let pk = &picked[row..row + gw];
+                    let sparse = pk.contains(&false);
+                    for kk in 0..=mu {
+                        let (k, l) = (kk * ru, ll * rv);
+                        let g = row + kk as usize;
+                        if pk[kk as usize]
+                            && !is_corner(k, l, nu, nv)
+                            && needs_colour(k, l, &d, &r, sparse)
+                        {
+                            let span = rows::picked_span(pk, kk as usize) as f64;
+                            queue.push_from(&grid, g, (du * span, dv));
                         }
-                        g += 1;
                     }
                 }
             }
@@ -383,7 +409,8 @@ fn chunk(
                     lat: p.lat,
                     shade: p.shade,
                 };
-                dice.emit(&lat, &shaded, &mut scratch, &mut b, &mut st);
+                let picked = &picked[p.grid..p.grid + dice.d.shading_points()];
+                dice.emit(&lat, (&shaded, picked), &mut scratch, &mut b, &mut st);
             }
         }
     }
@@ -417,13 +444,14 @@ struct Dice {
 }
 
 impl Dice {
-    /// Colours the lattice (shaded points from the chunk's shading batch, the others
-    /// bilinear within their shading cell) and sends its owned points and its cells'
-    /// coverage, row by row over contiguous slices.
+    /// Colours the lattice (shaded points from the chunk's shading batch, the shading
+    /// points a row did not pick linear between its picks, the others bilinear within their
+    /// shading cell) and sends its owned points and its cells' coverage, row by row over
+    /// contiguous slices. `picked` is the shading lattice's picks (see `rows`).
     fn emit(
         &self,
         lat: &Geo,
-        shaded: &[Vec<f32>; CHANNELS],
+        (shaded, picked): (&[Vec<f32>; CHANNELS], &[bool]),
         sc: &mut DiceScratch,
         b: &mut SentBatch,
         st: &mut Stats,
@@ -438,19 +466,30 @@ impl Dice {
         }
         let mut s = self.shade;
         for ll in 0..=mv {
+            let row = ll as usize * gw..(ll as usize + 1) * gw;
+            let pk = &picked[row.clone()];
+            let sparse = pk.contains(&false);
             for kk in 0..=mu {
                 let (k, l) = (kk * ru, ll * rv);
-                let at = (ll * (mu + 1) + kk) as usize;
-                if is_corner(k, l, nu, nv) {
+                let at = row.start + kk as usize;
+                if !pk[kk as usize] {
+                    // Coloured by `fill_row` below; counted where it is sent.
+                    st.interpolated += u64::from(owned(k, l, nu, nv, &self.r));
+                } else if is_corner(k, l, nu, nv) {
                     let n = usize::from(k == nu) + 2 * usize::from(l == nv);
                     for (g, &v) in sc.grid.iter_mut().zip(&self.corners[n].ch) {
                         g[at] = v;
                     }
-                } else if needs_colour(k, l, &self.d, &self.r) {
+                } else if needs_colour(k, l, &self.d, &self.r, sparse) {
                     for (g, sh) in sc.grid.iter_mut().zip(shaded) {
                         g[at] = sh[s];
                     }
                     s += 1;
+                }
+            }
+            if sparse {
+                for g in sc.grid.iter_mut() {
+                    rows::fill_row(&mut g[row.clone()], pk);
                 }
             }
         }
@@ -632,11 +671,20 @@ fn owned(k: u32, l: u32, nu: u32, nv: u32, r: &crate::UvRect) -> bool {
 
 /// Is the colour of shading-lattice point (k, l) needed: sent, or used to interpolate an
 /// owned point? An unowned right column is needed only when sampling points lie before it
-/// (ru > 1), an unowned bottom row likewise (rv > 1).
-fn needs_colour(k: u32, l: u32, d: &Dims, r: &crate::UvRect) -> bool {
+/// (ru > 1) or its row is shaded sparsely (`sparse`: unpicked shading points lie before
+/// it), an unowned bottom row only when sampling points lie above it (rv > 1).
+fn needs_colour(k: u32, l: u32, d: &Dims, r: &crate::UvRect, sparse: bool) -> bool {
     owned(k, l, d.nu, d.nv, r)
-        || (k == d.nu && l < d.nv && d.ru > 1)
+        || (k == d.nu && l < d.nv && (d.ru > 1 || sparse))
         || (l == d.nv && k < d.nu && d.rv > 1)
+}
+
+/// Rows of a dice's shading lattice (`mv + 1`); 0 for other kinds.
+fn n_rows(kind: Kind) -> usize {
+    match kind {
+        Kind::Dice { nv, rv, .. } => (nv / rv) as usize + 1,
+        _ => 0,
+    }
 }
 
 /// The midpoints a split makes into corners of its children.

@@ -41,6 +41,8 @@ pub(crate) fn root(
         stats.non_finite += 1;
         return None;
     }
+    // The corners belong to the whole square: spacing 1 (see `ShadeIn::du`).
+    g.fill_spacing(1.0, 1.0);
     let ch = g.shade(shader);
     stats.shaded += 4;
     let pts: [Point; 4] = std::array::from_fn(|k| {

@@ -173,7 +173,9 @@ impl Cells {
     }
 }
 
-/// A batch of u-v points and their 3D-pixel-space images (filled by [`Geo::map`]).
+/// A batch of u-v points and their 3D-pixel-space images (filled by [`Geo::map`]). A batch
+/// queued for shading also carries each point's u-v spacing (`du`, `dv`, see
+/// [`ShadeIn`]); a batch that is only mapped leaves them empty.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Geo {
     pub u: Vec<f64>,
@@ -182,6 +184,8 @@ pub(crate) struct Geo {
     pub y: Vec<f32>,
     pub z: Vec<f32>,
     pub front: Vec<bool>,
+    pub du: Vec<f64>,
+    pub dv: Vec<f64>,
 }
 
 impl Geo {
@@ -193,11 +197,20 @@ impl Geo {
             y: Vec::with_capacity(n),
             z: Vec::with_capacity(n),
             front: Vec::with_capacity(n),
+            du: Vec::with_capacity(n),
+            dv: Vec::with_capacity(n),
         }
     }
 
     pub fn len(&self) -> usize {
         self.u.len()
+    }
+
+    /// Gives every point queued so far without a spacing the spacing `(du, dv)`.
+    pub fn fill_spacing(&mut self, du: f64, dv: f64) {
+        let n = self.u.len();
+        self.du.resize(n, du);
+        self.dv.resize(n, dv);
     }
 
     pub fn push_uv(&mut self, u: f64, v: f64) {
@@ -238,8 +251,11 @@ impl Geo {
         }
     }
 
-    /// Queues point `k` of `other` (u-v and position) for shading.
-    pub fn push_from(&mut self, other: &Geo, k: usize) {
+    /// Queues point `k` of `other` (u-v and position) for shading, with its u-v spacing
+    /// `(du, dv)`.
+    pub fn push_from(&mut self, other: &Geo, k: usize, (du, dv): (f64, f64)) {
+        self.du.push(du);
+        self.dv.push(dv);
         self.u.push(other.u[k]);
         self.v.push(other.v[k]);
         self.x.push(other.x[k]);
@@ -248,13 +264,18 @@ impl Geo {
         self.front.push(other.front[k]);
     }
 
-    /// Shades every point of the batch (one shader call), channel by channel.
+    /// Shades every point of the batch (one shader call), channel by channel. Every point
+    /// must have been given its spacing (`push_from` or `fill_spacing`).
     pub fn shade(&self, shader: &impl PointShader) -> [Vec<f32>; CHANNELS] {
         let n = self.len();
         let mut out: [Vec<f32>; CHANNELS] = std::array::from_fn(|_| vec![0.0; n]);
         if n == 0 {
             return out;
         }
+        assert!(
+            self.du.len() == n && self.dv.len() == n,
+            "a shading batch without its u-v spacings"
+        );
         let [c0, c1, c2, o0, o1, o2] = &mut out;
         shader.shade(
             ShadeIn {
@@ -264,6 +285,8 @@ impl Geo {
                 y: &self.y,
                 z: &self.z,
                 front: &self.front,
+                du: &self.du,
+                dv: &self.dv,
             },
             ShadeOut {
                 colour: [c0, c1, c2],

@@ -60,6 +60,7 @@ pub fn sample_uniform(
             g.push_uv((k % nu) as f64 * du, (k / nu) as f64 * dv);
         }
         g.map(surface);
+        g.fill_spacing(du, dv);
         let ch = g.shade(shader);
         (g, ch)
     });

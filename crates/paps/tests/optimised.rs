@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Disk, Recorder, Square, Torus, UvShader};
+use common::{Disk, PoleSphere, Recorder, Square, Torus, UvShader};
 use paps::{BoxImage, Options, SplitMode, sample};
 
 fn opts(ps: f64, frame: (u32, u32)) -> Options {
@@ -193,4 +193,33 @@ fn a_surface_enormous_in_pixel_space_ends_cleanly() {
     let st = st.expect("no error for a finite surface");
     assert_eq!(st.non_finite, 0);
     assert!(st.pieces_per_loop.len() <= usize::from(Options::default().max_depth) + 2);
+}
+
+/// A sphere seen from its pole (both pole rows degenerate, rows ever shorter towards
+/// them), small as in a 10,000-sphere scene and large: every point sent once, the front and
+/// back coverage each the disk's area, exact colours on the sparsely shaded rows, and the
+/// oversampling.
+#[test]
+fn pole_spheres_sent_once_covered_and_not_oversampled() {
+    for (r, over_max) in [(1.76, 2.0), (6.0, 1.5), (40.0, 1.5)] {
+        let s = PoleSphere {
+            cx: 50.0,
+            cy: 50.0,
+            r,
+        };
+        let mut rec = Recorder::default();
+        let st = sample(&s, &UvShader, &mut rec, &opts(2.0, (100, 100))).unwrap();
+        assert_eq!(assert_each_once(&rec) as u64, st.sent);
+        // Front and back each project to the disk; their split follows the lattice's
+        // facing rule (nearest shading row), so only the sum is the analytic figure. The
+        // inscribed polygons fall short of the circle by the chords' sag.
+        let want = 2.0 * std::f64::consts::PI * r * r;
+        let got = st.projected_area();
+        let tol = if r < 2.0 { 0.12 } else { 0.02 };
+        assert!((got / want - 1.0).abs() < tol, "r {r}: {got} vs {want}");
+        assert!(rec.colour_error() < 1e-6, "r {r}: {}", rec.colour_error());
+        let over = st.oversampling().unwrap();
+        eprintln!("r {r}: shaded {} oversampling {over:.3}", st.shaded);
+        assert!(over <= over_max, "r {r}: oversampling {over}");
+    }
 }

@@ -200,3 +200,78 @@ impl Recorder {
             .sum()
     }
 }
+
+/// A sphere of screen radius `r` seen from its pole, orthographically: u the longitude,
+/// v from the near pole (v = 0, the disk's centre) over the rim (v = ½) to the far pole
+/// (v = 1, the centre again), front-facing on the near half. Its rows of constant v are as
+/// uneven as a quadric's: both pole rows map to a single point.
+#[derive(Debug, Clone, Copy)]
+pub struct PoleSphere {
+    pub cx: f64,
+    pub cy: f64,
+    pub r: f64,
+}
+
+impl PixelSpaceSurface for PoleSphere {
+    fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
+        for k in 0..u.len() {
+            let (theta, phi) = (PI * v[k], 2.0 * PI * u[k]);
+            let rho = self.r * theta.sin();
+            out.x[k] = (self.cx + rho * phi.cos()) as f32;
+            out.y[k] = (self.cy + rho * phi.sin()) as f32;
+            out.z[k] = (0.5 - 0.2 * theta.cos()) as f32;
+            out.front[k] = v[k] < 0.5;
+        }
+    }
+    fn bound(&self, _: UvRect) -> Bound3 {
+        let r = self.r as f32 + 1e-3;
+        let (cx, cy) = (self.cx as f32, self.cy as f32);
+        Bound3 {
+            min: [cx - r, cy - r, 0.29],
+            max: [cx + r, cy + r, 0.71],
+        }
+    }
+}
+
+/// Records the u, v, du and dv of every point it shades, and colours as [`UvShader`].
+#[derive(Debug, Default)]
+pub struct SpacingShader {
+    pub seen: std::sync::Mutex<Vec<[f64; 4]>>,
+}
+
+impl PointShader for SpacingShader {
+    fn shade(&self, p: ShadeIn<'_>, out: ShadeOut<'_>) {
+        assert_eq!(p.du.len(), p.u.len());
+        assert_eq!(p.dv.len(), p.u.len());
+        let mut seen = self.seen.lock().unwrap_or_else(|e| e.into_inner());
+        for k in 0..p.u.len() {
+            seen.push([p.u[k], p.v[k], p.du[k], p.dv[k]]);
+        }
+        UvShader.shade(p, out);
+    }
+}
+
+impl SpacingShader {
+    pub fn take(&self) -> Vec<[f64; 4]> {
+        std::mem::take(&mut *self.seen.lock().unwrap_or_else(|e| e.into_inner()))
+    }
+}
+
+impl Recorder {
+    /// The largest difference between a sent point's colour and its (u, v): zero up to
+    /// rounding when the shader is linear in u-v ([`UvShader`]) and every interpolation
+    /// exact.
+    pub fn colour_error(&self) -> f64 {
+        let mut worst = 0.0f64;
+        for b in &self.batches {
+            let p = &b.points;
+            for k in 0..p.len() {
+                let e = (f64::from(p.colour[0][k]) - p.u[k])
+                    .abs()
+                    .max((f64::from(p.colour[1][k]) - p.v[k]).abs());
+                worst = worst.max(e);
+            }
+        }
+        worst
+    }
+}
