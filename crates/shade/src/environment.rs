@@ -31,9 +31,16 @@ pub fn latlong_st(d: Vec3) -> Option<(f32, f32)> {
 
 /// The colour `map` gives world-space direction `d`; black for a direction that has
 /// none (a zero vector).
+///
+/// Longitude wraps; latitude does not (the top row is one pole, the bottom row the other),
+/// so `t` is held between the first and last rows' centres rather than blending the two
+/// poles as a periodic lookup would.
 pub fn environment_lookup(map: &Texture, d: Vec3) -> [f32; 3] {
     match latlong_st(d) {
-        Some((s, t)) => map.lookup(s, t),
+        Some((s, t)) => {
+            let half = 0.5 / map.height() as f32;
+            map.lookup(s, t.clamp(half, 1.0 - half))
+        }
         None => [0.0; 3],
     }
 }
@@ -78,5 +85,8 @@ mod tests {
             "{c:?}"
         );
         assert_eq!(environment_lookup(&map, Vec3::ZERO), [0.0; 3]);
+        // Straight up and straight down read the top and bottom rows, not their blend.
+        assert_eq!(environment_lookup(&map, Vec3::Y)[0], 1.0);
+        assert_eq!(environment_lookup(&map, -Vec3::Y)[0], 0.0);
     }
 }
