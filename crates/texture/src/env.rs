@@ -70,7 +70,7 @@ pub fn cube_face_st(d: [f32; 3], fov: f32) -> (usize, f32, f32) {
     };
     let (f, r, u) = FACES[face];
     let depth = dot(d, f);
-    if !(depth > 0.0) {
+    if depth.is_nan() || depth <= 0.0 {
         return (face, 0.5, 0.5);
     }
     let half = (fov.to_radians() / 2.0).tan().max(1e-6);

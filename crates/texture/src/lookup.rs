@@ -182,13 +182,22 @@ pub(crate) struct Plan {
 
 /// The filter plan of one footprint on a `w × h` texture.
 pub(crate) fn plan(a: (f32, f32), b: (f32, f32), opts: &LookupOptions, w: usize, h: usize) -> Plan {
-    let finite = |x: f32| if x.is_finite() { x } else { 0.0 };
-    let (sw, tw) = (finite(opts.swidth).abs(), finite(opts.twidth).abs());
+    // Past a few whole textures every footprint reads the mean, so clamping the axes and
+    // blur to 4 textures (and the widths to 10⁴) changes nothing and keeps the squares
+    // below finite.
+    let tame = |x: f32, max: f32| {
+        if x.is_finite() {
+            x.clamp(-max, max)
+        } else {
+            0.0
+        }
+    };
+    let (sw, tw) = (tame(opts.swidth, 1e4).abs(), tame(opts.twidth, 1e4).abs());
     let (w, h) = (w as f32, h as f32);
     // Axes in level-0 texels.
-    let a = (finite(a.0) * sw * w, finite(a.1) * tw * h);
-    let b = (finite(b.0) * sw * w, finite(b.1) * tw * h);
-    let blur = finite(opts.blur).abs();
+    let a = (tame(a.0, 4.0) * sw * w, tame(a.1, 4.0) * tw * h);
+    let b = (tame(b.0, 4.0) * sw * w, tame(b.1, 4.0) * tw * h);
+    let blur = tame(opts.blur, 4.0).abs();
     let xx = a.0 * a.0 + b.0 * b.0 + (blur * w).powi(2);
     let yy = a.1 * a.1 + b.1 * b.1 + (blur * h).powi(2);
     let xy = a.0 * a.1 + b.0 * b.1;

@@ -151,7 +151,13 @@ mod tests {
 
     fn checker(n: usize) -> Image {
         let data = (0..n * n)
-            .map(|k| if (k % n + k / n) % 2 == 0 { 1.0 } else { 0.0 })
+            .map(|k| {
+                if (k % n + k / n).is_multiple_of(2) {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
             .collect();
         Image::new(n, n, 1, Depth::F32, data).unwrap()
     }

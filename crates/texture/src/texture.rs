@@ -26,7 +26,7 @@ enum Storage {
     /// Planes × levels of images.
     Memory(Vec<Vec<Image>>),
     File {
-        file: TextureFile,
+        file: Box<TextureFile>,
         cache: Arc<TileCache>,
     },
 }
@@ -91,7 +91,10 @@ impl Texture {
             meta,
             channels: file.channels(),
             sizes,
-            storage: Storage::File { file, cache },
+            storage: Storage::File {
+                file: Box::new(file),
+                cache,
+            },
             tile_errors: AtomicU64::new(0),
         }
     }
@@ -285,6 +288,7 @@ impl Fetcher<'_> {
         weight: f32,
         acc: &mut [f32; 4],
     ) {
+        let (s, t) = (tame(s, self.tex.meta.swrap), tame(t, self.tex.meta.twrap));
         let top = (self.tex.sizes.len() - 1) as f32;
         let lod = lod.clamp(0.0, top);
         let l0 = lod.floor() as usize;
@@ -297,5 +301,18 @@ impl Fetcher<'_> {
         if f > 0.0 {
             at(l0 + 1, weight * f, acc);
         }
+    }
+}
+
+/// A coordinate brought near [0, 1] without changing what it reads: periodic ones wrapped
+/// (in f64, so huge values keep their fraction), others clamped to [−1, 2], where clamp
+/// and black are already constant. Keeps texel indices far from integer overflow.
+fn tame(x: f32, wrap: Wrap) -> f32 {
+    if !x.is_finite() {
+        return 0.0;
+    }
+    match wrap {
+        Wrap::Periodic => (x as f64).rem_euclid(1.0) as f32,
+        Wrap::Clamp | Wrap::Black => x.clamp(-1.0, 2.0),
     }
 }
