@@ -141,14 +141,20 @@ fn classify(p: &[[f32; 2]; 9], depth: (u8, u8), opts: &Options, sp: Spacings) ->
     }
 }
 
-/// Sends the points a piece owns among its corners (leaf case).
-fn send_owned_corners(b: &mut SentBatch, st: &mut Stats, r: &crate::UvRect, corners: &[Point; 4]) {
+/// Sends the points a piece owns among its corners (leaf case); with `one_sided`, only the
+/// front-facing ones.
+fn send_owned_corners(
+    b: &mut SentBatch,
+    st: &mut Stats,
+    (r, one_sided): (&crate::UvRect, bool),
+    corners: &[Point; 4],
+) {
     let far_u = r.u1 == 1.0;
     let far_v = r.v1 == 1.0;
     let owned = [true, far_u, far_v, far_u && far_v];
     let uv = [(r.u0, r.v0), (r.u1, r.v0), (r.u0, r.v1), (r.u1, r.v1)];
     for n in 0..4 {
-        if owned[n] {
+        if owned[n] && (corners[n].front || !one_sided) {
             push_sent(&mut b.points, uv[n].0, uv[n].1, &corners[n]);
             st.sent += 1;
         }
@@ -289,6 +295,24 @@ fn chunk(
             edge_at += lattice::boundary_points(d);
         }
     }
+    // Sides 1: which shading points' colours reach a front-facing lattice point.
+    let mut live = Vec::new();
+    if opts.one_sided {
+        live.reserve(n_grid);
+        for p in &plans {
+            if let Kind::Dice { nu, nv, ru, rv } = p.kind {
+                let d = Dims { nu, nv, ru, rv };
+                let picked = &picked[p.grid..p.grid + d.shading_points()];
+                push_live(
+                    &lat.front[p.lat..p.lat + d.lattice_points()],
+                    d,
+                    picked,
+                    &mut live,
+                );
+            }
+        }
+    }
+    let is_live = |g: usize| live.is_empty() || live[g];
     // Step 5: one shading batch for the chunk, queued in plan order.
     let mut queue = Geo::with_capacity(n_shade);
     for p in plans.iter_mut() {
@@ -323,6 +347,7 @@ fn chunk(
                         if pk[kk as usize]
                             && !is_corner(k, l, nu, nv)
                             && needs_colour(k, l, &d, &r, sparse)
+                            && is_live(g)
                         {
                             let span = rows::picked_span(pk, kk as usize) as f64;
                             queue.push_from(&grid, g, (du * span, dv));
@@ -350,17 +375,21 @@ fn chunk(
                 let (corners, r) = (cells.corners(k), cells.rect(k));
                 st.leaves += 1;
                 st.forced_leaves += u64::from(forced);
-                send_owned_corners(&mut b, &mut st, &r, &corners);
+                send_owned_corners(&mut b, &mut st, (&r, opts.one_sided), &corners);
                 let nine = nine(&corners, &mids, p.mid);
                 let area = measure::leaf_area(&nine);
                 let f = mids.point(p.mid + 1);
-                b.coverage.push(
-                    [f.x, f.y, f.z],
-                    area as f32,
-                    f.front,
-                    &measure::leaf_octagon(&nine),
-                );
-                st.add_area(area, f.front);
+                if f.front || !opts.one_sided {
+                    b.coverage.push(
+                        [f.x, f.y, f.z],
+                        area as f32,
+                        f.front,
+                        &measure::leaf_octagon(&nine),
+                    );
+                    st.add_area(area, f.front);
+                } else {
+                    st.back_area += area;
+                }
             }
             Kind::Split { su, sv, shade } => {
                 let corners = cells.corners(k);
@@ -408,9 +437,16 @@ fn chunk(
                     corners: cells.corners(k),
                     lat: p.lat,
                     shade: p.shade,
+                    one_sided: opts.one_sided,
                 };
-                let picked = &picked[p.grid..p.grid + dice.d.shading_points()];
-                dice.emit(&lat, (&shaded, picked), &mut scratch, &mut b, &mut st);
+                let g = p.grid..p.grid + dice.d.shading_points();
+                let live = if live.is_empty() {
+                    None
+                } else {
+                    Some(&live[g.clone()])
+                };
+                let colours = (&shaded, &picked[g], live);
+                dice.emit(&lat, colours, &mut scratch, &mut b, &mut st);
             }
         }
     }
@@ -441,17 +477,25 @@ struct Dice {
     corners: [Point; 4],
     lat: usize,
     shade: usize,
+    /// Sides 1: send front-facing points and samples only.
+    one_sided: bool,
 }
+
+/// Colours a dice's emit reads: the chunk's shading batch, the dice's picks (see `rows`) and,
+/// under Sides 1, its shading points' liveness (`None`: all live).
+type Colours<'a> = (&'a [Vec<f32>; CHANNELS], &'a [bool], Option<&'a [bool]>);
 
 impl Dice {
     /// Colours the lattice (shaded points from the chunk's shading batch, the shading
     /// points a row did not pick linear between its picks, the others bilinear within their
     /// shading cell) and sends its owned points and its cells' coverage, row by row over
-    /// contiguous slices. `picked` is the shading lattice's picks (see `rows`).
+    /// contiguous slices. A shading point that is not live (Sides 1: its colour reaches no
+    /// front-facing point) was not shaded and colours only back-facing points, which are not
+    /// sent.
     fn emit(
         &self,
         lat: &Geo,
-        (shaded, picked): (&[Vec<f32>; CHANNELS], &[bool]),
+        (shaded, picked, live): Colours<'_>,
         sc: &mut DiceScratch,
         b: &mut SentBatch,
         st: &mut Stats,
@@ -480,7 +524,9 @@ impl Dice {
                     for (g, &v) in sc.grid.iter_mut().zip(&self.corners[n].ch) {
                         g[at] = v;
                     }
-                } else if needs_colour(k, l, &self.d, &self.r, sparse) {
+                } else if needs_colour(k, l, &self.d, &self.r, sparse)
+                    && live.is_none_or(|lv| lv[at])
+                {
                     for (g, sh) in sc.grid.iter_mut().zip(shaded) {
                         g[at] = sh[s];
                     }
@@ -544,7 +590,8 @@ impl Dice {
             let at = self.lat + l as usize * w;
             let q = at..at + nk;
             let p = &mut b.points;
-            if all_finite {
+            let all_sent = !self.one_sided || lat.front[q.clone()].iter().all(|&f| f);
+            if all_finite && all_sent {
                 p.u.extend_from_slice(&lat.u[q.clone()]);
                 p.v.extend_from_slice(&lat.v[q.clone()]);
                 p.x.extend_from_slice(&lat.x[q.clone()]);
@@ -558,7 +605,7 @@ impl Dice {
                 st.sent += nk as u64;
             } else {
                 for (n, g) in q.enumerate() {
-                    if lat.finite(g) {
+                    if lat.finite(g) && (lat.front[g] || !self.one_sided) {
                         let mut pt = lat.point(g);
                         pt.ch = std::array::from_fn(|c| sc.out[c][n]);
                         push_sent(p, lat.u[g], lat.v[g], &pt);
@@ -591,7 +638,9 @@ impl Dice {
                 (a[k] + b[k] + c[k] + d[k]) * 0.25
             };
             let at = cv.x.len();
-            if all_finite {
+            let all_sent = !self.one_sided || f0.iter().all(|&f| f);
+            let mut dropped = 0.0f64;
+            if all_finite && all_sent {
                 for v in [&mut cv.x, &mut cv.y, &mut cv.z, &mut cv.area] {
                     v.resize(at + n, 0.0);
                 }
@@ -628,7 +677,10 @@ impl Dice {
                 for k in 0..n {
                     let c = [xa[k], xb[k], xc[k], xd[k], ya[k], yb[k], yc[k], yd[k]];
                     let d = [za[k], zb[k], zc[k], zd[k]];
-                    if c.into_iter().chain(d).all(f32::is_finite) {
+                    if self.one_sided && !f0[k] {
+                        // Sides 1: a back-facing cell is not sent; its area still counts.
+                        dropped += f64::from(area(k));
+                    } else if c.into_iter().chain(d).all(f32::is_finite) {
                         let (mx, my) = (mean(xa, xb, xc, xd, k), mean(ya, yb, yc, yd, k));
                         let poly = measure::quad_polygon(
                             [xa[k], ya[k]],
@@ -652,7 +704,7 @@ impl Dice {
             }
             st.coverage_samples += (cv.x.len() - at) as u64;
             st.front_area += front_sum;
-            st.back_area += back_sum;
+            st.back_area += back_sum + dropped;
         }
     }
 }
@@ -677,6 +729,44 @@ fn needs_colour(k: u32, l: u32, d: &Dims, r: &crate::UvRect, sparse: bool) -> bo
     owned(k, l, d.nu, d.nv, r)
         || (k == d.nu && l < d.nv && (d.ru > 1 || sparse))
         || (l == d.nv && k < d.nu && d.rv > 1)
+}
+
+/// Appends, for each point of a dice's shading lattice, whether its colour reaches a
+/// front-facing point of the sampling lattice `front` (rows of `nu + 1`): whether any
+/// shading cell it colours holds one. A picked point colours the cells of the rows above
+/// and below it from its row's previous pick to its next (the unpicked points between are
+/// filled from it); an unpicked point colours nothing itself.
+fn push_live(front: &[bool], d: Dims, picked: &[bool], live: &mut Vec<bool>) {
+    let (mu, mv) = d.shading();
+    let (mu, mv, ru, rv) = (mu as usize, mv as usize, d.ru as usize, d.rv as usize);
+    let w = d.nu as usize + 1;
+    // Shading cell (c, r) holds a front-facing lattice point, edges included.
+    let cell: Vec<bool> = (0..mv)
+        .flat_map(|r| (0..mu).map(move |c| (c, r)))
+        .map(|(c, r)| {
+            (r * rv..=(r + 1) * rv)
+                .any(|l| front[l * w + c * ru..=l * w + (c + 1) * ru].contains(&true))
+        })
+        .collect();
+    for ll in 0..=mv {
+        let pk = &picked[ll * (mu + 1)..(ll + 1) * (mu + 1)];
+        let rows = ll.saturating_sub(1)..(ll + 1).min(mv);
+        for kk in 0..=mu {
+            if !pk[kk] {
+                live.push(false);
+                continue;
+            }
+            let lo = pk[..kk].iter().rposition(|&p| p).unwrap_or(kk);
+            let hi = pk[kk + 1..]
+                .iter()
+                .position(|&p| p)
+                .map_or(kk, |n| kk + 1 + n);
+            let reaches = rows
+                .clone()
+                .any(|r| cell[r * mu + lo..r * mu + hi].contains(&true));
+            live.push(reaches);
+        }
+    }
 }
 
 /// Rows of a dice's shading lattice (`mv + 1`); 0 for other kinds.

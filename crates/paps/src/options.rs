@@ -48,6 +48,14 @@ pub struct Options {
     /// not depend on it; see `drive` in the crate source. The uniform sampler still refuses
     /// a grid of more points than this with [`crate::PapsError::TooManyPieces`].
     pub max_pieces: usize,
+    /// RiSides 1: only the front faces can be seen, so the object image drops every
+    /// back-facing point and coverage sample. The optimised mode then neither sends them
+    /// nor shades a dice's back-facing shading points whose colour reaches no front-facing
+    /// lattice point; their area still counts in [`crate::Stats::back_area`], so the
+    /// projected area and the oversampling factor keep their meaning. `false` (RiSides 2,
+    /// RenderMan's default) sends both faces. The four-way mode and the uniform sampler
+    /// ignore it (they stay the thesis's).
+    pub one_sided: bool,
 }
 
 impl Default for Options {
@@ -60,6 +68,7 @@ impl Default for Options {
             mode: SplitMode::Optimised,
             max_depth: 24,
             max_pieces: 1 << 23,
+            one_sided: false,
         }
     }
 }

@@ -223,3 +223,90 @@ fn pole_spheres_sent_once_covered_and_not_oversampled() {
         assert!(over <= over_max, "r {r}: oversampling {over}");
     }
 }
+
+/// Sides 1: only front-facing points and coverage are sent, every one with its exact colour
+/// (a back-facing shading point left unshaded would show as a wrong colour wherever it
+/// reached a sent point), each once; fewer points are shaded; the statistics still see the
+/// whole projected area, so the oversampling factor is comparable with Sides 2's.
+#[test]
+fn one_sided_sends_and_shades_only_what_the_front_needs() {
+    let torus = Torus {
+        cx: 25.0,
+        cy: 30.0,
+        big_r: 20.0,
+        small_r: 8.0,
+        sweep: 4.0,
+    };
+    let sphere = PoleSphere {
+        cx: 50.0,
+        cy: 50.0,
+        r: 30.0,
+    };
+    let surfaces: [(&str, &dyn paps::PixelSpaceSurface); 2] =
+        [("torus", &torus), ("sphere", &sphere)];
+    for (name, s) in surfaces {
+        let (two_rec, two) = sides(s, false);
+        let (rec, one) = sides(s, true);
+        assert_eq!(assert_each_once(&rec) as u64, one.sent, "{name}");
+        assert!(
+            rec.batches
+                .iter()
+                .all(|b| b.points.front.iter().all(|&f| f)),
+            "{name}"
+        );
+        assert!(
+            rec.batches
+                .iter()
+                .all(|b| b.coverage.front.iter().all(|&f| f)),
+            "{name}"
+        );
+        assert!(rec.colour_error() < 1e-6, "{name}: {}", rec.colour_error());
+        // The same front as Sides 2 sends, and the same area in the statistics.
+        let front_points = |r: &Recorder| {
+            let n = r
+                .batches
+                .iter()
+                .map(|b| b.points.front.iter().filter(|&&f| f).count());
+            n.sum::<usize>() as u64
+        };
+        assert_eq!(one.sent, front_points(&two_rec), "{name}");
+        assert!(
+            (rec.coverage() - one.front_area).abs() < 1e-6 * one.front_area,
+            "{name}"
+        );
+        assert!(
+            (one.front_area - two.front_area).abs() < 1e-9 * two.front_area,
+            "{name}"
+        );
+        assert!(
+            (one.back_area - two.back_area).abs() < 1e-6 * two.back_area,
+            "{name}"
+        );
+        assert!(
+            one.shaded < two.shaded,
+            "{name}: {} vs {}",
+            one.shaded,
+            two.shaded
+        );
+        eprintln!("{name}: shaded {} (Sides 2: {})", one.shaded, two.shaded);
+    }
+}
+
+fn sides(s: &dyn paps::PixelSpaceSurface, one_sided: bool) -> (Recorder, paps::Stats) {
+    struct Dyn<'a>(&'a dyn paps::PixelSpaceSurface);
+    impl paps::PixelSpaceSurface for Dyn<'_> {
+        fn map(&self, u: &[f64], v: &[f64], out: paps::PixelOut<'_>) {
+            self.0.map(u, v, out)
+        }
+        fn bound(&self, r: paps::UvRect) -> paps::Bound3 {
+            self.0.bound(r)
+        }
+    }
+    let o = Options {
+        one_sided,
+        ..opts(2.0, (100, 100))
+    };
+    let mut rec = Recorder::default();
+    let st = sample(&Dyn(s), &UvShader, &mut rec, &o).unwrap();
+    (rec, st)
+}
