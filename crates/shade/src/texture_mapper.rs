@@ -18,13 +18,19 @@
 //! patches. Lit by the formula above, the scene would be black. So when a primitive has no
 //! lights whatsoever, texture_mapper shows the texture unlit (`Ci = Os · texture`); with
 //! any light, ambient or not, the formula above holds.
+//!
+//! The lookup is filtered over each point's footprint, so a map seen small or edge-on does
+//! not alias: the footprint is centred on `(s, t)` with axes `(du, 0)` and `(0, dv)`,
+//! which is exact for the default `s = u`, `t = v` (the thesis's patches) and a first
+//! approximation otherwise — the shading batch carries no `∂(s,t)/∂(u,v)`. Where the
+//! batch's `du` and `dv` are 0 the lookup is bilinear on the finest level.
 
 use std::sync::Arc;
 
 use crate::batch::{ShadingInput, ShadingOutput};
 use crate::light::{Illuminance, LightShader};
 use crate::surface::{SurfaceShader, checked_len, mut3, nf, view3, zeros3};
-use crate::texture::Texture;
+use crate::texture::{Footprint, LookupOptions, Texture};
 
 /// `texture_mapper`: a texture map lit like matte.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,7 +39,7 @@ pub struct TextureMapper {
     pub kd: f32,
     /// The `mapname` as given (for diagnostics).
     pub mapname: String,
-    /// The loaded map, or white if it could not be found or read.
+    /// The loaded map (or the stand-in the library gives when it could not be had).
     pub texture: Arc<Texture>,
 }
 
@@ -52,7 +58,17 @@ impl SurfaceShader for TextureMapper {
             return;
         };
         let mut tex = zeros3(n);
-        self.texture.lookup_batch(input.s, input.t, mut3(&mut tex));
+        let zeros = vec![0.0; n];
+        let footprint = Footprint {
+            s: input.s,
+            t: input.t,
+            dsdx: input.du,
+            dtdx: &zeros,
+            dsdy: &zeros,
+            dtdy: input.dv,
+        };
+        self.texture
+            .lookup_rgb(&footprint, &LookupOptions::default(), mut3(&mut tex));
         let mut light = [vec![1.0; n], vec![1.0; n], vec![1.0; n]];
         if !lights.is_empty() {
             let illum = Illuminance::gather(lights, input.p);

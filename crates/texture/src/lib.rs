@@ -29,6 +29,7 @@ pub mod make;
 pub mod meta;
 pub mod mip;
 pub mod read;
+pub mod rgb;
 pub mod system;
 pub mod texture;
 pub mod wrap;
