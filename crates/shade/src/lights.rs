@@ -1,5 +1,5 @@
-//! The built-in light sources of RISpec 3.2 Appendix A that the thesis's scenes use:
-//! `ambientlight`, `distantlight`, and `pointlight`.
+//! The simplest light sources of RISpec 3.2 Appendix A: `ambientlight`, `distantlight`,
+//! and `pointlight` (the fourth, `spotlight`, is [`crate::spotlight`]).
 //!
 //! Their shader-space positions are moved to camera space once, when the light is built
 //! from its `ri::Shader` (whose `to_camera` is the transformation in force at the

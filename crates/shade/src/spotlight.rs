@@ -22,6 +22,10 @@
 //! θ ≤ coneangle − conedeltaangle, none when θ > coneangle (outside `illuminate`'s cone),
 //! and the Hermite smoothstep of `cos θ` in between. As for every light here, `from`, `to`
 //! are taken to camera space once, when the light is built.
+//!
+//! One guard the spec does not need to state: with a `coneangle` over 90°, points behind
+//! the light (`cos θ ≤ 0`) would raise a negative number to `beamdistribution`, which is
+//! not a real number for a fractional exponent; such points get no light.
 
 use glam::{DMat4, DVec3, Vec3};
 

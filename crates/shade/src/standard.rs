@@ -1,5 +1,7 @@
-//! The standard surfaces of RISpec 3.2 Appendix A that exist so far, with the spec's
-//! formulas written out per point, plus the usual default surface.
+//! The untextured standard surfaces of RISpec 3.2 Appendix A but the metals, with the
+//! spec's formulas written out per point, plus the usual default surface. The others have
+//! modules of their own: [`crate::metal`] (metal, shinymetal) and [`crate::paintedplastic`],
+//! which reuses plastic's formula here with a texture multiplying `Cs`.
 //!
 //! ```text
 //! surface constant() { Oi = Os; Ci = Os * Cs; }
