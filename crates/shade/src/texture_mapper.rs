@@ -97,3 +97,41 @@ impl SurfaceShader for TextureMapper {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::batch::{OutputBuffer, ShadingBatch};
+
+    /// A 16×16 checkerboard of single texels, black and white.
+    fn checker() -> Arc<Texture> {
+        let rgb = (0..256)
+            .flat_map(|k: usize| [((k % 16 + k / 16) % 2) as f32; 3])
+            .collect();
+        Arc::new(Texture::from_rgb(16, 16, rgb).unwrap())
+    }
+
+    fn shade_at(du: f32, dv: f32) -> [f32; 3] {
+        let tm = TextureMapper {
+            ka: 1.0,
+            kd: 1.0,
+            mapname: "checker".into(),
+            texture: checker(),
+        };
+        let mut batch = ShadingBatch::new(1);
+        // The centre of texel (3, 5): black, 3 + 5 being even.
+        (batch.s, batch.t) = (vec![3.5 / 16.0], vec![5.5 / 16.0]);
+        (batch.du, batch.dv) = (vec![du], vec![dv]);
+        let mut out = OutputBuffer::new(1);
+        tm.shade(&batch.input(&[]), &[], &mut out.output());
+        out.ci_at(0)
+    }
+
+    #[test]
+    fn the_map_is_filtered_over_the_du_dv_footprint() {
+        // A point: the texel itself. A footprint of a whole period of the map: its mean.
+        assert_eq!(shade_at(0.0, 0.0), [0.0; 3]);
+        let wide = shade_at(1.0, 1.0);
+        assert!(wide.iter().all(|c| (c - 0.5).abs() < 1e-5), "{wide:?}");
+    }
+}

@@ -244,6 +244,16 @@ impl TextureFile {
             }
         };
         let bad = |what: String| TextureError::unsupported(path, what);
+        let planes_of_kind = match meta.kind {
+            crate::meta::Kind::CubeFace { .. } => 6,
+            _ => 1,
+        };
+        if meta.planes != planes_of_kind {
+            return Err(bad(format!(
+                "{} planes for a {:?} map",
+                meta.planes, meta.kind
+            )));
+        }
         let channels = tiff_channels(path, dec.colortype().map_err(err)?)?;
         let want = meta
             .planes

@@ -41,7 +41,9 @@ pub use file::TextureFile;
 pub use filter::Filter;
 pub use image::{Depth, Image};
 pub use lookup::{Footprint, FootprintBuf, LookupOptions};
-pub use make::{make_cube_face_environment, make_latlong_environment, make_texture, write_texture};
+pub use make::{
+    make_bump, make_cube_face_environment, make_latlong_environment, make_texture, write_texture,
+};
 pub use meta::{Kind, Meta};
 pub use mip::{MipSpec, build_pyramid};
 pub use read::{Format, read_image, read_image_bytes};

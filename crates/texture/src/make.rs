@@ -31,6 +31,20 @@ pub fn make_texture(
     write_texture(&image, output, &spec)
 }
 
+/// `MakeBump`: RISpec leaves bump maps' format to the implementation; here one is a
+/// texture whose first channel is the height, looked up like any other.
+pub fn make_bump(
+    input: &Path,
+    output: &Path,
+    swrap: Wrap,
+    twrap: Wrap,
+    filter: Filter,
+    swidth: f32,
+    twidth: f32,
+) -> Result<()> {
+    make_texture(input, output, swrap, twrap, filter, swidth, twidth)
+}
+
 /// [`make_texture`] of an image already in memory.
 pub fn write_texture(image: &Image, output: &Path, spec: &MipSpec) -> Result<()> {
     write(&[image], output, Kind::Texture, spec)

@@ -407,3 +407,95 @@ fn makers_reject_bad_input_and_leave_no_partial_file() {
         .collect();
     assert_eq!(left.len(), 2, "{left:?}");
 }
+
+#[test]
+fn threads_share_one_tiled_texture_under_a_small_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("shared.tx");
+    let data: Vec<f32> = (0..128 * 128)
+        .map(|k| ((k * 7) % 256) as f32 / 255.0)
+        .collect();
+    let img = Image::new(128, 128, 1, Depth::U8, data).unwrap();
+    write_texture(&img, &out, &MipSpec::default()).unwrap();
+    let sys = Arc::new(TextureSystem::new(TextureSearch::new(
+        Some(dir.path()),
+        None,
+    )));
+    sys.set_memory_limit_kb(40); // two and a half 64×64 float tiles
+    let reference = Arc::new(texture::Texture::from_image(&img, &MipSpec::default()));
+    let handles: Vec<_> = (0..4)
+        .map(|th| {
+            let (sys, reference) = (sys.clone(), reference.clone());
+            std::thread::spawn(move || {
+                let tex = sys.get("shared.tx").0.unwrap();
+                let n = 500;
+                let s: Vec<f32> = (0..n)
+                    .map(|k| ((k * 13 + th * 5) % 128) as f32 / 128.0 + 0.3 / 128.0)
+                    .collect();
+                let t: Vec<f32> = (0..n)
+                    .map(|k| ((k * 29 + th) % 128) as f32 / 128.0 + 0.6 / 128.0)
+                    .collect();
+                let (mut got, mut want) = (vec![0.0; n], vec![0.0; n]);
+                let o = LookupOptions::default();
+                tex.lookup_points(&s, &t, &o, &mut [&mut got[..]]);
+                reference.lookup_points(&s, &t, &o, &mut [&mut want[..]]);
+                got.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-6)
+            })
+        })
+        .collect();
+    assert!(handles.into_iter().all(|h| h.join().unwrap()));
+    let stats = sys.cache_stats();
+    assert!(
+        stats.peak_bytes <= 40 * 1024 && stats.evictions > 0,
+        "{stats:?}"
+    );
+}
+
+#[test]
+fn a_lying_texture_description_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t.tx");
+    write_texture(
+        &Image::filled(4, 4, &[0.5]).unwrap(),
+        &out,
+        &MipSpec::default(),
+    )
+    .unwrap();
+    let mut bytes = std::fs::read(&out).unwrap();
+    // Claim six planes (a cube's count) for a plain texture: same length, so offsets hold.
+    let at = bytes.windows(8).position(|w| w == b"planes=1").unwrap();
+    bytes[at + 7] = b'6';
+    std::fs::write(&out, &bytes).unwrap();
+    let e = TextureFile::open(&out).unwrap_err();
+    assert!(e.to_string().contains("planes"), "{e}");
+    // A file cut short after its first directory still opens as a plain image or fails
+    // cleanly; what it must not do is panic.
+    let cut = dir.path().join("cut.tx");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let _ = TextureSystem::default().open(&cut);
+}
+
+#[test]
+fn a_texture_file_damaged_after_opening_reads_black_and_counts_the_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("d.tx");
+    write_texture(
+        &Image::filled(128, 128, &[0.5]).unwrap(),
+        &out,
+        &MipSpec::default(),
+    )
+    .unwrap();
+    let sys = TextureSystem::new(TextureSearch::new(Some(dir.path()), None));
+    let tex = sys.get("d.tx").0.unwrap();
+    // Cut the tile data away (the directories were read at open).
+    std::fs::OpenOptions::new()
+        .write(true)
+        .open(&out)
+        .unwrap()
+        .set_len(16)
+        .unwrap();
+    let mut v = [9.0f32; 1];
+    tex.lookup_points(&[0.2], &[0.2], &LookupOptions::default(), &mut [&mut v[..]]);
+    assert_eq!(v[0], 0.0);
+    assert!(tex.tile_errors() > 0);
+}

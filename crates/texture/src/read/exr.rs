@@ -12,6 +12,20 @@ use crate::error::{Result, TextureError};
 use crate::image::{Depth, Image};
 
 pub(super) fn read(path: &Path, bytes: &[u8]) -> Result<Image> {
+    // The headers first: a hostile file must not make the decoder allocate its claimed
+    // size before we have looked at it.
+    let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(bytes), false)
+        .map_err(|e| TextureError::decode(path, "OpenEXR", e))?;
+    let too_big = meta.headers.iter().any(|h| {
+        let size = h.layer_size;
+        size.0 > crate::image::MAX_SIDE || size.1 > crate::image::MAX_SIDE
+    });
+    if too_big {
+        return Err(TextureError::unsupported(
+            path,
+            "OpenEXR image larger than 65536 on a side",
+        ));
+    }
     let image = exr::prelude::read()
         .no_deep_data()
         .largest_resolution_level()
