@@ -317,18 +317,33 @@ fn pixel_bound_contains_the_image_of_every_point_of_the_box() {
                     for k in 0..=n {
                         let t = Vec3::new(i as f32, j as f32, k as f32) / n as f32;
                         let p = lo + (hi - lo) * t;
-                        assert!(
-                            pb.contains(c.to_pixel(p)),
-                            "{p} -> {} not in {pb:?}",
-                            c.to_pixel(p)
-                        );
+                        let q = c.to_pixel(p);
+                        // Points nearer than the near plane are clipped: only their
+                        // depth (below 0) must be inside.
+                        if p.z < 0.1 {
+                            assert!(q.z < 0.0 && q.z >= pb.min.z, "{p} -> {q}, {pb:?}");
+                            continue;
+                        }
+                        assert!(pb.contains(q), "{p} -> {} not in {pb:?}", c.to_pixel(p));
                     }
                 }
             }
         }
     }
-    // Through the eye plane: no finite image.
+    // Through the eye plane: projected from the part beyond the near plane, so finite.
     let b = geom::Aabb::new(Vec3::new(-1.0, -1.0, -1.0), Vec3::new(1.0, 1.0, 1.0));
-    assert_eq!(persp.pixel_bound(&b), geom::Aabb::EVERYTHING);
+    let pb = persp.pixel_bound(&b);
+    assert!(pb.is_finite() && pb.min.z < 0.0 && pb.max.z > 0.0, "{pb:?}");
     assert!(ortho.pixel_bound(&b).is_finite());
+    // Entirely behind the camera, or between the eye and the near plane: nothing visible.
+    for (lo, hi) in [
+        (
+            Vec3::new(-20.0, -20.0, -120.0),
+            Vec3::new(20.0, 20.0, -80.0),
+        ),
+        (Vec3::new(-1.0, -1.0, 0.01), Vec3::new(1.0, 1.0, 0.09)),
+    ] {
+        let pb = persp.pixel_bound(&geom::Aabb::new(lo, hi));
+        assert!(pb.max.z < 0.0, "{lo} {hi}: {pb:?}");
+    }
 }

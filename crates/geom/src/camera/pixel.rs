@@ -144,11 +144,18 @@ impl Camera {
         }
     }
 
-    /// A conservative 3D-pixel-space box of a camera-space box: every point of `b`
-    /// maps (by [`Camera::to_pixel`]) into it. For a perspective camera `x/z` and `y/z`
-    /// are extreme at the box's corners as long as the box lies in front of the eye;
-    /// a box reaching the eye plane (z <= near · 1e-6) has no finite image, and the
-    /// answer is [`Aabb::EVERYTHING`], which covers any view volume.
+    /// A conservative 3D-pixel-space box of a camera-space box: every point of `b` that
+    /// lies at or beyond the near clipping plane maps (by [`Camera::to_pixel`]) into it,
+    /// and the box's depth range holds the depth of every point of `b`.
+    ///
+    /// Points nearer than the near plane are clipped (the spec's `Clipping`): they can
+    /// never be seen, and their depth is below 0, inside the returned depth range, but
+    /// their x and y need not be inside it. That is what culling needs, and it keeps a
+    /// primitive behind the camera, or a piece reaching through the eye plane, from
+    /// looking unbounded: for a perspective camera a box entirely nearer than the near
+    /// plane has a depth range below 0 (nothing visible), and a box crossing it is
+    /// projected from its part beyond the plane, where `x/z` and `y/z` are extreme at the
+    /// corners.
     pub fn pixel_bound(&self, b: &Aabb) -> Aabb {
         if b.is_empty() {
             return Aabb::EMPTY;
@@ -157,21 +164,35 @@ impl Camera {
             return Aabb::EVERYTHING;
         }
         let (n, _) = self.near_far();
-        if matches!(self.projection(), Projection::Perspective { .. })
-            && f64::from(b.min.z) <= n * 1e-6
-        {
-            return Aabb::EVERYTHING;
+        let z_lo = self.depth_f32(f64::from(b.min.z));
+        let z_hi = self.depth_f32(f64::from(b.max.z));
+        let perspective = matches!(self.projection(), Projection::Perspective { .. });
+        if perspective && f64::from(b.max.z) < n {
+            // Entirely clipped by the near plane: any x and y, depths all below 0.
+            return Aabb::new(
+                Vec3::new(f32::NEG_INFINITY, f32::NEG_INFINITY, z_lo),
+                Vec3::new(f32::INFINITY, f32::INFINITY, z_hi),
+            );
+        }
+        let mut visible = *b;
+        if perspective {
+            visible.min.z = visible.min.z.max(n as f32);
         }
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
-        for c in b.corners() {
-            let q = self.to_pixel_d(c.as_dvec3());
+        for c in visible.corners() {
+            let mut c = c.as_dvec3();
+            // The f32 corner may round a hair below the near plane: project from it.
+            if perspective {
+                c.z = c.z.max(n);
+            }
+            let q = self.to_pixel_d(c);
             lo = lo.min(q);
             hi = hi.max(q);
         }
         // Depths are computed apart so that clipped ones keep their f32 rounding rule.
-        lo.z = f64::from(self.depth_f32(f64::from(b.min.z)));
-        hi.z = f64::from(self.depth_f32(f64::from(b.max.z)));
+        lo.z = f64::from(z_lo);
+        hi.z = f64::from(z_hi);
         widen(lo, hi, 0.0)
     }
 
