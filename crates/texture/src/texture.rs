@@ -209,9 +209,12 @@ impl Fetcher<'_> {
         let c = tex.channels;
         match &tex.storage {
             Storage::Memory(planes) => {
-                let px = planes[plane][level].pixel(x, y);
-                for k in 0..c {
-                    acc[k] += weight * px[k];
+                let image = &planes[plane][level];
+                let k0 = (y * image.width() + x) * c;
+                if let Some(px) = image.data().get(k0..k0 + c) {
+                    for k in 0..c {
+                        acc[k] += weight * px[k];
+                    }
                 }
             }
             Storage::File { file, cache } => {

@@ -38,6 +38,9 @@ impl Wrap {
     /// The texel that index `i` of a row of `n` reads, or `None` where the texture is black.
     pub fn index(self, i: i64, n: usize) -> Option<usize> {
         let n = n as i64;
+        if (0..n).contains(&i) {
+            return Some(i as usize); // inside: the common case, without a division
+        }
         match self {
             Wrap::Periodic => Some(i.rem_euclid(n) as usize),
             Wrap::Clamp => Some(i.clamp(0, n - 1) as usize),
