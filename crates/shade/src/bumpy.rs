@@ -11,9 +11,10 @@
 //! }
 //! ```
 //!
-//! `float texture` reads the map's first channel. `calculatenormal` is computed as the
-//! [`crate::displacement`] module describes, with `dD/du = amplitude · (∂T/∂s · ds/du +
-//! ∂T/∂t · dt/du)` (and likewise for v) from [`texture_gradient`]. With no texture, or
+//! `float texture` reads the map's first channel ([`float_texture`]). `calculatenormal` is
+//! computed as the [`crate::displacement`] module describes, with `dD/du = amplitude ·
+//! (∂T/∂s · ds/du + ∂T/∂t · dt/du)` (and likewise for v) from [`texture_gradient`]; both
+//! are batch lookups. With no texture, or
 //! one that cannot be loaded (warned about once by the library), nothing moves and `N`
 //! is passed through.
 
@@ -21,7 +22,7 @@ use std::sync::Arc;
 
 use crate::displacement::{
     DisplacementInput, DisplacementOutput, DisplacementShader, displace_along_normal,
-    texture_gradient,
+    float_texture, texture_gradient,
 };
 use crate::texture::Texture;
 
@@ -33,17 +34,6 @@ pub struct Bumpy {
     pub texturename: String,
     /// The map, `None` when none was named or it could not be loaded (no displacement).
     pub texture: Option<Arc<Texture>>,
-}
-
-/// The largest magnitude of a map's first channel.
-fn max_first_channel(map: &Texture) -> f32 {
-    let mut m: f32 = 0.0;
-    for j in 0..map.height() as i64 {
-        for i in 0..map.width() as i64 {
-            m = m.max(map.pixel(i, j)[0].abs());
-        }
-    }
-    m
 }
 
 impl DisplacementShader for Bumpy {
@@ -66,15 +56,14 @@ impl DisplacementShader for Bumpy {
             }
             Some(map) => {
                 let a = self.amplitude;
+                let value = float_texture(map, s.s, s.t);
+                let [ts, tt] = texture_gradient(map, s.s, s.t);
                 let d = |k: usize| {
-                    let (sk, tk) = (s.s[k], s.t[k]);
-                    let value = map.lookup(sk, tk)[0];
-                    let (ts, tt) = texture_gradient(map, sk, tk);
                     let [dsdu, dtdu, dsdv, dtdv] = input.st_derivatives(k);
                     (
-                        a * value,
-                        a * (ts * dsdu + tt * dtdu),
-                        a * (ts * dsdv + tt * dtdv),
+                        a * value[k],
+                        a * (ts[k] * dsdu + tt[k] * dtdu),
+                        a * (ts[k] * dsdv + tt[k] * dtdv),
                     )
                 };
                 displace_along_normal(&s, d, out);
@@ -82,11 +71,13 @@ impl DisplacementShader for Bumpy {
         }
     }
 
+    /// 0 without a texture. With one, unknown: scanning a map for its largest value would
+    /// read every tile of a file the texture cache loads on demand, so the bound is the
+    /// `displacementbound` attribute's to give, as the spec has it.
     fn max_displacement(&self) -> Option<f32> {
-        Some(
-            self.texture
-                .as_deref()
-                .map_or(0.0, |m| self.amplitude.abs() * max_first_channel(m)),
-        )
+        match self.texture {
+            None => Some(0.0),
+            Some(_) => None,
+        }
     }
 }

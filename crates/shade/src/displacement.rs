@@ -262,16 +262,41 @@ pub(crate) fn displace_along_normal(
     }
 }
 
-/// The first channel's gradient `(∂T/∂s, ∂T/∂t)` at `(s, t)`: central differences one
-/// texel wide, which is the exact slope of the bilinear interpolant inside a texel cell and
-/// the mean of the two neighbouring slopes across a cell boundary.
-pub fn texture_gradient(map: &Texture, s: f32, t: f32) -> (f32, f32) {
+/// `float texture(map, s, t)` for a batch: the first channel at every `(s[k], t[k])`.
+pub fn float_texture(map: &Texture, s: &[f32], t: &[f32]) -> Vec<f32> {
+    let n = s.len().min(t.len());
+    let mut rgb: [Vec<f32>; 3] = std::array::from_fn(|_| vec![0.0; n]);
+    let [r, g, b] = &mut rgb;
+    map.lookup_batch(&s[..n], &t[..n], [r, g, b]);
+    let [r, _, _] = rgb;
+    r
+}
+
+/// The first channel's gradient `[∂T/∂s, ∂T/∂t]` at every `(s[k], t[k])`: central
+/// differences one texel wide, which is the exact slope of the bilinear interpolant inside
+/// a texel cell and the mean of the two neighbouring slopes across a cell boundary. Four
+/// batch lookups, whatever the batch size.
+pub fn texture_gradient(map: &Texture, s: &[f32], t: &[f32]) -> [Vec<f32>; 2] {
     let hs = 1.0 / map.width() as f32;
     let ht = 1.0 / map.height() as f32;
-    let f = |s: f32, t: f32| map.lookup(s, t)[0];
-    let ds = (f(s + 0.5 * hs, t) - f(s - 0.5 * hs, t)) / hs;
-    let dt = (f(s, t + 0.5 * ht) - f(s, t - 0.5 * ht)) / ht;
-    (ds, dt)
+    let shifted = |v: &[f32], by: f32| v.iter().map(|x| x + by).collect::<Vec<f32>>();
+    let diff = |a: Vec<f32>, b: Vec<f32>, h: f32| {
+        a.iter()
+            .zip(&b)
+            .map(|(a, b)| (a - b) / h)
+            .collect::<Vec<f32>>()
+    };
+    let ds = diff(
+        float_texture(map, &shifted(s, 0.5 * hs), t),
+        float_texture(map, &shifted(s, -0.5 * hs), t),
+        hs,
+    );
+    let dt = diff(
+        float_texture(map, s, &shifted(t, 0.5 * ht)),
+        float_texture(map, s, &shifted(t, -0.5 * ht)),
+        ht,
+    );
+    [ds, dt]
 }
 
 #[cfg(test)]
@@ -294,8 +319,15 @@ mod tests {
         // Pixel i holds (i + ½)/8, so lookup(s) = s between the first and last centres.
         let rgb = (0..8).flat_map(|i| [(i as f32 + 0.5) / 8.0; 3]).collect();
         let ramp = Texture::from_rgb(8, 1, rgb).unwrap();
-        let (ds, dt) = texture_gradient(&ramp, 0.4, 0.5);
-        assert!((ds - 1.0).abs() < 1e-5, "{ds}");
-        assert_eq!(dt, 0.0);
+        let [ds, dt] = texture_gradient(&ramp, &[0.4, 0.3], &[0.5, 0.1]);
+        for k in 0..2 {
+            assert!((ds[k] - 1.0).abs() < 1e-5, "{ds:?}");
+            assert_eq!(dt[k], 0.0);
+        }
+        let v = float_texture(&ramp, &[0.4, 0.3], &[0.5, 0.1]);
+        assert!(
+            (v[0] - 0.4).abs() < 1e-6 && (v[1] - 0.3).abs() < 1e-6,
+            "{v:?}"
+        );
     }
 }

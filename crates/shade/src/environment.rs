@@ -1,47 +1,32 @@
-//! `environment(name, D)`: the colour an environment map holds for direction `D`.
+//! `color environment(name, D)`: the colour an environment map holds for each direction
+//! of a batch.
 //!
-//! The texture engineer's environment maps (cube faces from `MakeCubeFaceEnvironment`,
-//! latitude-longitude maps from `MakeLatLongEnvironment`) are not here yet; until they are,
-//! any texture named in an environment lookup is read as a **latitude-longitude** map of
-//! the world-space direction, with +y up:
+//! The maps are the texture crate's ([`Texture::environment`]): latitude-longitude maps
+//! as RISpec's `MakeLatLongEnvironment` defines them (the +z pole at the top, longitude
+//! `atan2(y, x)` from the left edge), cube faces from `MakeCubeFaceEnvironment`, and a
+//! plain texture read as a latlong map. Shaders go through [`environment_lookup`] only, so
+//! that how a direction becomes texels stays the texture crate's business.
 //!
-//! ```text
-//! s = 1/2 + atan2(D.x, D.z) / 2π      (+z at the image centre, +x to its right)
-//! t = acos(D.y / |D|) / π             (the top row is +y, the bottom row −y)
-//! ```
-//!
-//! Everything about the mapping is behind [`environment_lookup`], so that the real
-//! environment maps can replace it without touching the shaders that call it.
+//! The lookup is a mirror's: the batch carries no derivative of `D`, so the cone the
+//! texture crate filters over has zero spread (its finest level, bilinear). A map with
+//! fewer than three channels reads as grey, as `color texture()` reads such maps.
 
-use glam::Vec3;
+use crate::batch::{V3, V3Mut};
+use crate::texture::{LookupOptions, Texture};
 
-use crate::texture::Texture;
-
-/// The (s, t) of direction `d` in a latitude-longitude map (see the module docs), or
-/// `None` for a zero or non-finite direction.
-pub fn latlong_st(d: Vec3) -> Option<(f32, f32)> {
-    let len = d.length();
-    if len == 0.0 || !len.is_finite() {
-        return None;
-    }
-    let s = 0.5 + d.x.atan2(d.z) / std::f32::consts::TAU;
-    let t = (d.y / len).clamp(-1.0, 1.0).acos() / std::f32::consts::PI;
-    Some((s, t))
-}
-
-/// The colour `map` gives world-space direction `d`; black for a direction that has
-/// none (a zero vector).
-///
-/// Longitude wraps; latitude does not (the top row is one pole, the bottom row the other),
-/// so `t` is held between the first and last rows' centres rather than blending the two
-/// poles as a periodic lookup would.
-pub fn environment_lookup(map: &Texture, d: Vec3) -> [f32; 3] {
-    match latlong_st(d) {
-        Some((s, t)) => {
-            let half = 0.5 / map.height() as f32;
-            map.lookup(s, t.clamp(half, 1.0 - half))
-        }
-        None => [0.0; 3],
+/// `environment(map, D)` for a batch: `out[c][k]` is channel `c` of `map` in the
+/// world-space direction `(d[0][k], d[1][k], d[2][k])` (any length).
+pub fn environment_lookup(map: &Texture, d: V3<'_>, out: V3Mut<'_>) {
+    let n = d.iter().map(|c| c.len()).min().unwrap_or(0);
+    let spread = vec![0.0; n];
+    let opts = LookupOptions::default();
+    let [r, g, b] = out;
+    if map.channels() >= 3 {
+        map.environment(d, &spread, &opts, &mut [r, g, b]);
+    } else {
+        map.environment(d, &spread, &opts, &mut [&mut *r]);
+        g.copy_from_slice(r);
+        b.copy_from_slice(r);
     }
 }
 
@@ -49,44 +34,35 @@ pub fn environment_lookup(map: &Texture, d: Vec3) -> [f32; 3] {
 mod tests {
     use super::*;
 
-    fn close(a: (f32, f32), b: (f32, f32)) -> bool {
-        (a.0 - b.0).abs() < 1e-6 && (a.1 - b.1).abs() < 1e-6
+    fn lookup(map: &Texture, d: [f32; 3]) -> [f32; 3] {
+        let mut out = [[0.0f32]; 3];
+        let [r, g, b] = &mut out;
+        environment_lookup(map, [&[d[0]], &[d[1]], &[d[2]]], [r, g, b]);
+        out.map(|c| c[0])
     }
 
     #[test]
-    fn the_axes_land_where_the_mapping_says() {
-        assert!(close(latlong_st(Vec3::Z).unwrap(), (0.5, 0.5)));
-        assert!(close(latlong_st(Vec3::X).unwrap(), (0.75, 0.5)));
-        assert!(close(latlong_st(-Vec3::X).unwrap(), (0.25, 0.5)));
-        assert_eq!(latlong_st(Vec3::Y).unwrap().1, 0.0);
-        assert!((latlong_st(-Vec3::Y).unwrap().1 - 1.0).abs() < 1e-6);
-        // Length does not matter.
-        assert!(close(latlong_st(Vec3::X * 7.0).unwrap(), (0.75, 0.5)));
-        assert_eq!(latlong_st(Vec3::ZERO), None);
-        assert_eq!(latlong_st(Vec3::splat(f32::INFINITY)), None);
-    }
-
-    #[test]
-    fn a_lookup_reads_the_pixel_the_direction_maps_to() {
-        // 4 × 2 map: the top row (up) is 1, the bottom row (down) is 0; columns 0..3.
-        let rgb = (0..8)
-            .flat_map(|k| {
-                let v = if k < 4 { 1.0 } else { 0.0 };
-                [v, k as f32 % 4.0, 0.0]
-            })
-            .collect();
-        let map = Texture::from_rgb(4, 2, rgb).unwrap();
-        // Up and a little forward, at a pixel centre: s = 0.625 (column 2), t = 0.25.
-        // (√½, 1, √½): 45° round from +z towards +x and 45° down from +y.
-        let d = Vec3::new(0.5f32.sqrt(), 1.0, 0.5f32.sqrt());
-        let c = environment_lookup(&map, d);
+    fn a_latlong_map_has_plus_z_at_the_top() {
+        // 1 × 4 map, top to bottom: red, red, blue, blue.
+        let (red, blue) = ([1.0, 0.0, 0.0], [0.0, 0.0, 1.0]);
+        let rgb = [red, red, blue, blue].concat();
+        let map = Texture::from_rgb(1, 4, rgb).unwrap();
+        // Latitudes ±45° (t = ¼ and ¾) lie between two rows of one colour. (At a pole a
+        // plain, periodic texture blends its top and bottom rows: that is its wrap mode.)
+        let up = lookup(&map, [1.0, 0.0, 1.0]);
+        let down = lookup(&map, [0.0, -2.0, -2.0]);
+        assert!((up[0] - 1.0).abs() < 1e-6 && up[2].abs() < 1e-6, "{up:?}");
         assert!(
-            (c[0] - 1.0).abs() < 1e-4 && (c[1] - 2.0).abs() < 1e-4,
-            "{c:?}"
+            (down[2] - 1.0).abs() < 1e-6 && down[0].abs() < 1e-6,
+            "{down:?}"
         );
-        assert_eq!(environment_lookup(&map, Vec3::ZERO), [0.0; 3]);
-        // Straight up and straight down read the top and bottom rows, not their blend.
-        assert_eq!(environment_lookup(&map, Vec3::Y)[0], 1.0);
-        assert_eq!(environment_lookup(&map, -Vec3::Y)[0], 0.0);
+    }
+
+    #[test]
+    fn a_grey_map_reads_as_grey() {
+        let image = texmap::Image::filled(1, 1, &[0.25]).unwrap();
+        let map = Texture::from_image(&image, &texmap::MipSpec::default());
+        assert_eq!(map.channels(), 1);
+        assert_eq!(lookup(&map, [1.0, 0.0, 0.0]), [0.25; 3]);
     }
 }

@@ -204,7 +204,11 @@ impl ShaderLibrary {
     fn paintedplastic(&self, p: &mut Params<'_>) -> PaintedPlastic {
         let plastic = PaintedPlastic::plastic_params(p);
         let (texturename, texture) =
-            self.optional_texture(p, "paintedplastic", "texturename", "the texture is white");
+            self.optional_texture(p, "paintedplastic", "texturename", "the texture is black");
+        let texture = match texture {
+            None if !texturename.is_empty() => Some(Arc::new(Texture::black())),
+            t => t,
+        };
         PaintedPlastic {
             plastic,
             texturename,

@@ -16,8 +16,8 @@
 //!
 //! `reflect(I, N) = I − 2 (I·N) N`. With no `texturename`, or one that cannot be loaded
 //! (warned about once by the library), the `Kr` term is 0 and shinymetal is metal. The
-//! lookup itself is [`crate::environment::environment_lookup`]; "world" is reached with
-//! the camera → world rotation the library was given
+//! lookup itself is [`crate::environment::environment_lookup`], once per batch; "world" is
+//! reached with the camera → world transformation the library was given
 //! ([`crate::ShaderLibrary::with_world_to_camera`]).
 
 use std::sync::Arc;
@@ -65,12 +65,13 @@ impl Metal {
         }
     }
 
-    /// Metal's formula plus `env` (already multiplied by `Kr`) inside the bracket.
+    /// Metal's formula plus `env(Nf)` (already multiplied by `Kr`), when it gives one,
+    /// inside the bracket.
     fn shade_with(
         &self,
         input: &ShadingInput<'_>,
         lights: &[Arc<dyn LightShader>],
-        env: impl Fn(&[Vec<f32>; 3], usize) -> Vec3,
+        env: impl FnOnce(&[Vec<f32>; 3]) -> Option<[Vec<f32>; 3]>,
         out: &mut ShadingOutput<'_>,
     ) {
         let Some(n) = checked_len(input, out) else {
@@ -83,12 +84,13 @@ impl Metal {
         let mut spec = zeros3(n);
         illum.ambient(mut3(&mut amb));
         illum.specular(view3(&nf), view3(&v), self.roughness, mut3(&mut spec));
+        let env = env(&nf).unwrap_or_else(|| zeros3(n));
         copy_os(input, out);
-        for k in 0..n {
-            let e = env(&nf, k).to_array();
-            for c in 0..3 {
-                let lit = self.ka * amb[c][k] + self.ks * spec[c][k] + e[c];
-                out.ci[c][k] = input.os[c][k] * input.cs[c][k] * lit;
+        for c in 0..3 {
+            let ci = out.ci[c].iter_mut().zip(input.os[c]).zip(input.cs[c]);
+            let lit = amb[c].iter().zip(&spec[c]).zip(&env[c]);
+            for (((ci, os), cs), ((a, s), e)) in ci.zip(lit) {
+                *ci = os * cs * (self.ka * a + self.ks * s + e);
             }
         }
     }
@@ -105,7 +107,7 @@ impl SurfaceShader for Metal {
         lights: &[Arc<dyn LightShader>],
         out: &mut ShadingOutput<'_>,
     ) {
-        self.shade_with(input, lights, |_, _| Vec3::ZERO, out);
+        self.shade_with(input, lights, |_| None, out);
     }
 }
 
@@ -134,12 +136,25 @@ impl SurfaceShader for ShinyMetal {
         out: &mut ShadingOutput<'_>,
     ) {
         let Some(map) = self.environment.as_deref() else {
-            self.metal.shade_with(input, lights, |_, _| Vec3::ZERO, out);
+            self.metal.shade_with(input, lights, |_| None, out);
             return;
         };
-        let env = |nf: &[Vec<f32>; 3], k: usize| {
-            let d = reflect(at(input.i, k), at(view3(nf), k));
-            Vec3::from(environment_lookup(map, self.camera_to_world * d)) * self.kr
+        let env = |nf: &[Vec<f32>; 3]| {
+            let n = nf[0].len();
+            // D = vtransform("world", reflect(I, Nf)) for every point, then one lookup.
+            let mut d: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(n));
+            for k in 0..n {
+                let w = self.camera_to_world * reflect(at(input.i, k), at(view3(nf), k));
+                for (c, x) in d.iter_mut().zip(w.to_array()) {
+                    c.push(x);
+                }
+            }
+            let mut env = zeros3(n);
+            environment_lookup(map, view3(&d), mut3(&mut env));
+            for c in env.iter_mut().flatten() {
+                *c *= self.kr;
+            }
+            Some(env)
         };
         self.metal.shade_with(input, lights, env, out);
     }

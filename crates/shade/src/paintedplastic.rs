@@ -11,8 +11,9 @@
 //! ```
 //!
 //! With no `texturename` the texture factor is 1 (Pixar's `paintedplastic.sl` writes
-//! `Ct = 1` for that case), so the shader is plastic; a named texture that cannot be
-//! loaded warns once and also reads as 1 (white), as texture_mapper's does.
+//! `Ct = 1` for that case), so the shader is plastic. A named texture that cannot be
+//! loaded warns once and reads as black, as issue 4 asks of missing textures: only the
+//! highlight is left.
 
 use std::sync::Arc;
 
@@ -29,7 +30,8 @@ pub struct PaintedPlastic {
     pub plastic: Plastic,
     /// The `texturename` as given (for diagnostics).
     pub texturename: String,
-    /// The map, `None` when none was named or it could not be loaded (a factor of 1).
+    /// The map (black when it could not be loaded), `None` when none was named (a factor
+    /// of 1).
     pub texture: Option<Arc<Texture>>,
 }
 

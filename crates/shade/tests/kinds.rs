@@ -154,10 +154,8 @@ fn bumpy_without_a_texture_passes_p_and_n_through() {
     assert_eq!(out.p, b.p);
     assert_eq!(out.n, b.n);
     assert_eq!(bumpy(0.3, None).max_displacement(), Some(0.0));
-    assert_eq!(
-        bumpy(-0.3, Some(ramp())).max_displacement(),
-        Some(0.3 * 31.0 / 32.0)
-    );
+    // With a map the bound is displacementbound's to give.
+    assert_eq!(bumpy(-0.3, Some(ramp())).max_displacement(), None);
 }
 
 #[test]
@@ -207,7 +205,6 @@ fn bumpy_through_the_library_reads_its_texture() {
     );
     let d = lib.displacement(Some(&s), &mut w.sink()).unwrap();
     assert!(w.0.is_empty(), "{:?}", w.0);
-    assert_eq!(d.max_displacement(), Some(0.25));
     let b = ShadingBatch::new(1); // P (0, 0, 1), N (0, 0, −1)
     let out = displace(d.as_ref(), &b, None);
     assert!(close(out.p_at(0), [0.0, 0.0, 0.75]));

@@ -118,7 +118,7 @@ fn metal_peaks_where_specular_puts_it_and_follows_the_power_off_it() {
     );
 }
 
-/// A latitude-longitude map whose upper half (directions with y > 0) is `up` and lower
+/// A latitude-longitude map whose upper half (directions with z > 0) is `up` and lower
 /// half `down`.
 fn two_tone(up: [f32; 3], down: [f32; 3]) -> Arc<Texture> {
     let rgb = [up, up, down, down].iter().flatten().copied().collect();
@@ -139,24 +139,25 @@ fn shinymetal_adds_kr_times_the_environment_of_the_reflection() {
         environment: Some(two_tone([1.0, 0.0, 0.0], [0.0, 0.0, 1.0])),
         camera_to_world,
     };
-    // Seen along I = (0, 0, 1), the normal (0, 1, −1)/√2 mirrors the view straight up,
-    // D = I − 2(I·N)N = (0, 1, 0), and (0, −1, −1)/√2 straight down.
+    // Seen along I = (0, 0, 1), the normal (0, 0, −1) mirrors the view back, D = −z, and
+    // (0, 1, −1)/√2 mirrors it straight up the screen, D = I − 2(I·N)N = (0, 1, 0).
     let mut b = ShadingBatch::new(2);
-    b.set_normal(0, [0.0, 1.0, -1.0]);
-    b.set_normal(1, [0.0, -1.0, -1.0]);
+    b.set_normal(0, [0.0, 0.0, -1.0]);
+    b.set_normal(1, [0.0, 1.0, -1.0]);
     for k in 0..2 {
         b.set_position(k, [0.0, 0.0, 5.0]);
     }
-    let d0 = shade::metal::reflect(Vec3::Z, Vec3::new(0.0, 1.0, -1.0).normalize());
-    assert!((d0 - Vec3::new(0.0, 1.0, 0.0)).length() < 1e-6, "{d0}");
-    let out = run(&shiny(Mat3::IDENTITY), &b, &[]);
-    // Ci = Os · Cs · Kr · env: up is red, down blue.
-    assert!(close(out.ci_at(0), [0.5, 0.0, 0.0]), "{:?}", out.ci_at(0));
-    assert!(close(out.ci_at(1), [0.0, 0.0, 0.5]), "{:?}", out.ci_at(1));
-    // With world upside down relative to the camera, the colours swap.
-    let flipped = Mat3::from_rotation_z(std::f32::consts::PI);
-    let out = run(&shiny(flipped), &b, &[]);
+    let d1 = shade::metal::reflect(Vec3::Z, Vec3::new(0.0, 1.0, -1.0).normalize());
+    assert!((d1 - Vec3::new(0.0, 1.0, 0.0)).length() < 1e-6, "{d1}");
+    // World is camera space turned 45° about x: −z goes to (0, ½√2, −½√2), below the
+    // horizon (blue), and +y to (0, ½√2, ½√2), above it (red). Ci = Os · Cs · Kr · env.
+    let quarter = std::f32::consts::FRAC_PI_4;
+    let out = run(&shiny(Mat3::from_rotation_x(quarter)), &b, &[]);
     assert!(close(out.ci_at(0), [0.0, 0.0, 0.5]), "{:?}", out.ci_at(0));
+    assert!(close(out.ci_at(1), [0.5, 0.0, 0.0]), "{:?}", out.ci_at(1));
+    // Turned 135° instead, −z points above the horizon: red.
+    let out = run(&shiny(Mat3::from_rotation_x(3.0 * quarter)), &b, &[]);
+    assert!(close(out.ci_at(0), [0.5, 0.0, 0.0]), "{:?}", out.ci_at(0));
 }
 
 #[test]
@@ -176,18 +177,14 @@ fn shinymetal_without_an_environment_is_metal() {
 
 #[test]
 fn the_library_gives_shinymetal_the_render_camera() {
-    // The camera turned upside down about its view axis: world "up" is camera −y.
-    let world_to_camera = DMat4::from_rotation_z(std::f64::consts::PI);
     let dir = tempfile::tempdir().unwrap();
-    // A 1 × 2 TIFF: top (up) white, bottom black.
+    // A grey 1 × 2 TIFF: the upper half (+z) white, the lower black.
     let path = dir.path().join("sky.tif");
     let file = std::fs::File::create(&path).unwrap();
     tiff::encoder::TiffEncoder::new(file)
         .unwrap()
         .write_image::<tiff::encoder::colortype::Gray8>(1, 2, &[255, 0])
         .unwrap();
-    let lib = ShaderLibrary::new(shade::TextureSearch::new(Some(dir.path()), None))
-        .with_world_to_camera(world_to_camera);
     let shiny = shader(
         "shinymetal",
         &[
@@ -197,16 +194,21 @@ fn the_library_gives_shinymetal_the_render_camera() {
         ],
         DMat4::IDENTITY,
     );
-    let (s, _) = built(&lib, &shiny, &[]);
-    let mut b = ShadingBatch::new(2);
-    b.set_normal(0, [0.0, 1.0, -1.0]); // reflects to camera +y: world down, black
-    b.set_normal(1, [0.0, -1.0, -1.0]); // reflects to camera −y: world up, white
-    for k in 0..2 {
-        b.set_position(k, [0.0, 0.0, 5.0]);
+    // A point facing the eye mirrors the view back at it: D = camera −z. World → camera
+    // turns by −θ about x, so camera → world turns D by θ, to latitude θ − 90°: at θ = 45°
+    // the middle of the black row, at θ = 135° the middle of the white one.
+    let b = one_point([1.0; 3]);
+    for (degrees, want) in [(45.0f64, 0.0), (135.0, 1.0)] {
+        let lib = ShaderLibrary::new(shade::TextureSearch::new(Some(dir.path()), None))
+            .with_world_to_camera(DMat4::from_rotation_x(-degrees.to_radians()));
+        let (s, _) = built(&lib, &shiny, &[]);
+        let out = run(s.as_ref(), &b, &[]);
+        assert!(
+            close(out.ci_at(0), [want; 3]),
+            "{degrees}°: {:?}",
+            out.ci_at(0)
+        );
     }
-    let out = run(s.as_ref(), &b, &[]);
-    assert!(close(out.ci_at(0), [0.0; 3]), "{:?}", out.ci_at(0));
-    assert!(close(out.ci_at(1), [1.0; 3]), "{:?}", out.ci_at(1));
 }
 
 #[test]
@@ -239,6 +241,25 @@ fn paintedplastic_multiplies_cs_by_the_texture_at_s_t() {
         ..painted
     };
     assert_eq!(run(&bare, &b, &l), run(&plastic, &b, &l));
+}
+
+#[test]
+fn paintedplastic_with_a_missing_texture_is_black_but_for_the_highlight() {
+    let dir = tempfile::tempdir().unwrap();
+    let lib = ShaderLibrary::new(shade::TextureSearch::new(Some(dir.path()), None));
+    let mut w = Warnings::default();
+    let painted = shader(
+        "paintedplastic",
+        &[("texturename", Value::String("gone".into()))],
+        DMat4::IDENTITY,
+    );
+    let s = lib.surface(Some(&painted), &mut w.sink());
+    let l = lib.lights(&[distant([0.0, 0.0, -1.0], 1.0)], &mut w.sink());
+    assert_eq!(w.0.len(), 1, "{:?}", w.0);
+    assert!(w.0[0].contains("gone") && w.0[0].contains("black"));
+    // Ci = Cs · 0 · (…) + Ks · specular = 0.5.
+    let out = run(s.as_ref(), &one_point([1.0; 3]), &l);
+    assert!(close(out.ci_at(0), [0.5; 3]), "{:?}", out.ci_at(0));
 }
 
 /// A spotlight at the origin pointing along +z with the spec's default angles (30°, 5°)
