@@ -46,6 +46,17 @@ impl Default for LookupOptions {
     }
 }
 
+impl LookupOptions {
+    /// RISpec's "width": sets both `swidth` and `twidth`.
+    pub fn with_width(self, width: f32) -> LookupOptions {
+        LookupOptions {
+            swidth: width,
+            twidth: width,
+            ..self
+        }
+    }
+}
+
 /// The texture-space footprint of a batch of points: centres and the two axes of each
 /// point's parallelogram (`(dsdx, dtdx)` and `(dsdy, dtdy)`, in texture coordinates).
 #[derive(Clone, Copy, Debug)]
@@ -343,11 +354,7 @@ mod tests {
         };
         assert_eq!(plan((0.0, 0.0), (0.0, 0.0), &blur, 64, 64).lod, 2.0);
         // Width 2 doubles the footprint.
-        let wide = LookupOptions {
-            swidth: 2.0,
-            twidth: 2.0,
-            ..o
-        };
+        let wide = o.with_width(2.0);
         assert_eq!(
             plan((4.0 / 64.0, 0.0), (0.0, 4.0 / 64.0), &wide, 64, 64).lod,
             3.0

@@ -167,10 +167,13 @@ impl Texture {
     }
 
     /// Texel `(i, j)` (column, row) of one level of plane 0, wrapped by the texture's
-    /// modes; channel values past the texture's count are 0. For tests and tools.
+    /// modes; channel values past the texture's count, and a level past the coarsest, are
+    /// 0. For tests and tools.
     pub fn texel(&self, level: usize, i: i64, j: i64) -> [f32; 4] {
         let mut out = [0.0; 4];
-        self.fetcher().texel(0, level, i, j, 1.0, &mut out);
+        if level < self.sizes.len() {
+            self.fetcher().texel(0, level, i, j, 1.0, &mut out);
+        }
         out
     }
 }
