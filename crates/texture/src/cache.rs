@@ -7,6 +7,10 @@
 //! the one evicted, so with a limit smaller than one tile the cache holds exactly the tile
 //! in use (lookups stay correct, just slow).
 //!
+//! Textures held whole in memory (plain images, which have no tiles to load piecemeal) are
+//! *pinned*: their bytes count against the same limit, so the tiles get what is left and
+//! the total stays under the limit as long as the pinned maps alone fit in it.
+//!
 //! Tiles are loaded outside the lock; two threads missing the same tile at once may both
 //! read it (the second insert wins, both get correct data), which is cheaper than making
 //! every lookup wait on a loader.
@@ -32,6 +36,8 @@ pub const DEFAULT_LIMIT: usize = 256 << 20;
 pub struct CacheStats {
     /// Bytes of tiles held now.
     pub bytes: usize,
+    /// Bytes of textures held whole (pinned), counted against the same limit.
+    pub pinned_bytes: usize,
     /// The most bytes ever held at once.
     pub peak_bytes: usize,
     /// Tiles read from files.
@@ -108,8 +114,9 @@ impl TileCache {
         let limit = self.limit();
         let mut inner = self.lock();
         inner.stats.loads += 1;
-        if inner.stats.bytes + size > limit {
-            evict(&mut inner, (limit / 4 * 3).saturating_sub(size));
+        let room = limit.saturating_sub(inner.stats.pinned_bytes);
+        if inner.stats.bytes + size > room {
+            evict(&mut inner, (room / 4 * 3).saturating_sub(size));
         }
         inner.clock += 1;
         let now = inner.clock;
@@ -119,6 +126,22 @@ impl TileCache {
         inner.stats.bytes += size;
         inner.stats.peak_bytes = inner.stats.peak_bytes.max(inner.stats.bytes);
         Ok(tile)
+    }
+
+    /// Counts `bytes` of a texture held whole against the limit (until [`Self::unpin`]).
+    pub fn pin(&self, bytes: usize) {
+        let mut inner = self.lock();
+        inner.stats.pinned_bytes += bytes;
+        let room = self.limit().saturating_sub(inner.stats.pinned_bytes);
+        if inner.stats.bytes > room {
+            evict(&mut inner, room / 4 * 3);
+        }
+    }
+
+    /// Gives back what [`Self::pin`] counted.
+    pub fn unpin(&self, bytes: usize) {
+        let mut inner = self.lock();
+        inner.stats.pinned_bytes = inner.stats.pinned_bytes.saturating_sub(bytes);
     }
 
     /// Drops every tile of one texture (when its name is reloaded or the texture dropped).
@@ -188,5 +211,25 @@ mod tests {
             assert_eq!(cache.stats().bytes, 32);
         }
         assert!(cache.get(key(9), || Err("bad")).is_err());
+    }
+
+    #[test]
+    fn pinned_bytes_leave_less_room_for_tiles() {
+        let cache = TileCache::new(64); // four tiles of four floats
+        let load = || Ok::<_, ()>(vec![0.0; 4]);
+        for t in 0..4 {
+            cache.get(key(t), load).unwrap();
+        }
+        assert_eq!(cache.stats().bytes, 64);
+        cache.pin(32);
+        let s = cache.stats();
+        assert!(s.bytes + s.pinned_bytes <= 64, "{s:?}");
+        for t in 4..10 {
+            cache.get(key(t), load).unwrap();
+            let s = cache.stats();
+            assert!(s.bytes + s.pinned_bytes <= 64, "{s:?}");
+        }
+        cache.unpin(32);
+        assert_eq!(cache.stats().pinned_bytes, 0);
     }
 }

@@ -141,11 +141,13 @@ impl TextureSystem {
     }
 
     /// Loads the file at `path`: a stipple texture file through the tile cache, any other
-    /// image whole, with a periodic box-filtered pyramid built now.
+    /// image whole, with a periodic box-filtered pyramid built now and its bytes counted
+    /// (pinned) against the memory limit, so the tiles of texture files get what is left.
     pub fn open(&self, path: &Path) -> Result<Texture> {
         match TextureFile::open(path)? {
             Some(file) => Ok(Texture::from_file(file, self.cache.clone())),
-            None => Ok(Texture::from_image(&read_image(path)?, &MipSpec::default())),
+            None => Ok(Texture::from_image(&read_image(path)?, &MipSpec::default())
+                .pinned_in(self.cache.clone())),
         }
     }
 

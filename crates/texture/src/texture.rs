@@ -5,8 +5,10 @@
 //! [`TileCache`], so the memory limit holds however many maps a scene uses. Any other
 //! image (a plain TIFF, PNG, EXR or JPEG named directly) is read whole and given its
 //! pyramid at load, held in memory for the render: it has no tiles to load piecemeal, and
-//! reading it again on every eviction would cost far more than it saves. Scenes with big
-//! maps should `MakeTexture` them, as with any RenderMan renderer.
+//! reading it again on every eviction would cost far more than it saves. Its bytes are
+//! *pinned* in the tile cache ([`Texture::pinned_in`]), so they count against the memory
+//! limit and texture files' tiles get the rest. Scenes with big maps should `MakeTexture`
+//! them, as with any RenderMan renderer.
 //!
 //! Texel access goes through a [`Fetcher`], which remembers the last few tiles it used so
 //! that a batch's neighbouring lookups do not take the cache's lock per texel.
@@ -42,6 +44,20 @@ pub struct Texture {
     storage: Storage,
     /// Tiles that failed to read (after the file was opened): they read as black.
     tile_errors: AtomicU64,
+    /// The cache this texture's in-memory levels are counted in (see [`Texture::pinned_in`]).
+    pinned: Option<(Arc<TileCache>, usize)>,
+}
+
+impl Drop for Texture {
+    /// Gives back what the texture counted in its cache: its pinned bytes or its tiles.
+    fn drop(&mut self) {
+        if let Some((cache, bytes)) = &self.pinned {
+            cache.unpin(*bytes);
+        }
+        if let Storage::File { cache, .. } = &self.storage {
+            cache.forget(self.id);
+        }
+    }
 }
 
 fn next_id() -> u64 {
@@ -76,6 +92,7 @@ impl Texture {
             sizes,
             storage: Storage::Memory(planes),
             tile_errors: AtomicU64::new(0),
+            pinned: None,
         }
     }
 
@@ -96,6 +113,27 @@ impl Texture {
                 cache,
             },
             tile_errors: AtomicU64::new(0),
+            pinned: None,
+        }
+    }
+
+    /// This in-memory texture, its levels' bytes counted against `cache`'s limit for as
+    /// long as it lives. (A texture file's tiles are counted by the cache itself.)
+    pub fn pinned_in(mut self, cache: Arc<TileCache>) -> Texture {
+        if let Storage::Memory(planes) = &self.storage {
+            let bytes = planes.iter().flatten().map(Image::bytes).sum();
+            cache.pin(bytes);
+            self.pinned = Some((cache, bytes));
+        }
+        self
+    }
+
+    /// Bytes of texels this texture holds in memory (0 for a texture file's, whose tiles
+    /// are in the cache).
+    pub fn resident_bytes(&self) -> usize {
+        match &self.storage {
+            Storage::Memory(planes) => planes.iter().flatten().map(Image::bytes).sum(),
+            Storage::File { .. } => 0,
         }
     }
 

@@ -499,3 +499,34 @@ fn a_texture_file_damaged_after_opening_reads_black_and_counts_the_errors() {
     assert_eq!(v[0], 0.0);
     assert!(tex.tile_errors() > 0);
 }
+
+#[test]
+fn plain_images_count_against_the_limit_and_tiles_get_the_rest() {
+    let dir = tempfile::tempdir().unwrap();
+    // A plain 32×32 RGB TIFF (held whole) and a 256×256 texture file (tiled).
+    write_rgb8(&dir.path().join("plain.tif"), 32, 32, &[100; 32 * 32 * 3]);
+    let big = Image::filled(256, 256, &[0.25]).unwrap();
+    write_texture(&big, &dir.path().join("big.tx"), &MipSpec::default()).unwrap();
+    let sys = TextureSystem::new(TextureSearch::new(Some(dir.path()), None));
+    sys.set_memory_limit_kb(48);
+    let plain = sys.get("plain").0.unwrap();
+    let tiled = sys.get("big.tx").0.unwrap();
+    assert!(!plain.is_tiled() && tiled.is_tiled());
+    // 32² + 16² + … + 1 texels of 3 floats.
+    let texels: usize = [32, 16, 8, 4, 2, 1].iter().map(|n| n * n).sum();
+    assert_eq!(plain.resident_bytes(), texels * 12);
+    assert_eq!(sys.cache_stats().pinned_bytes, plain.resident_bytes());
+    let s: Vec<f32> = (0..400).map(|k| (k % 20) as f32 / 20.0 + 0.01).collect();
+    let t: Vec<f32> = (0..400).map(|k| (k / 20) as f32 / 20.0 + 0.01).collect();
+    let mut v = vec![0.0; 400];
+    tiled.lookup_points(&s, &t, &LookupOptions::default(), &mut [&mut v[..]]);
+    assert!(v.iter().all(|x| (x - 0.25).abs() < 1e-6));
+    let stats = sys.cache_stats();
+    assert!(stats.bytes + stats.pinned_bytes <= 48 * 1024, "{stats:?}");
+    assert!(stats.evictions > 0, "{stats:?}");
+    // A texture dropped gives its pinned bytes back.
+    let extra = sys.open(&dir.path().join("plain.tif")).unwrap();
+    assert_eq!(sys.cache_stats().pinned_bytes, 2 * plain.resident_bytes());
+    drop(extra);
+    assert_eq!(sys.cache_stats().pinned_bytes, plain.resident_bytes());
+}
