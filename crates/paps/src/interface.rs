@@ -199,11 +199,12 @@ pub const POLY_VERTICES: usize = 8;
 /// The polygon of sample `k` is `(poly_x[8k + v], poly_y[8k + v])`, `v` in `0..8`
 /// ([`POLY_VERTICES`]): for a leaf, the octagon through its nine points in boundary order
 /// a h b g d i c e (see [`measure`](crate::measure)), whose signed shoelace area is the sum
-/// of the signed areas of its four sub-quads; for a cell of a diced grid or of the uniform
-/// grid, its quad in boundary order a b d c with the last vertex repeated (a repeated
-/// vertex adds nothing). The
-/// polygon may fold over itself where the leaf crosses a silhouette; the film takes its
-/// signed area piece by piece.
+/// of the signed areas of its four sub-quads; for a shading cell of an optimised dice of
+/// at most 2 × 2 sampling cells, its boundary through its sampling points (a h b g d i c e
+/// for 2 × 2, fewer for 2 × 1 or 1 × 2), the last vertex repeated; for a cell of any other
+/// dice or of the uniform grid, its quad in boundary order a b d c with the last vertex
+/// repeated (a repeated vertex adds nothing). The polygon may fold over itself where the
+/// piece crosses a silhouette; the film takes its signed area piece by piece.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SentCoverage {
     /// Raster x of the leaf centre.
@@ -213,7 +214,8 @@ pub struct SentCoverage {
     /// Scaled depth of the leaf centre.
     pub z: Vec<f32>,
     /// Projected area in square pixels (never negative): the sum of the unsigned areas of
-    /// the four sub-quads for a leaf, the quad's unsigned area for a grid cell.
+    /// the four sub-quads for a leaf, of the sampling sub-quads for a dice's shading cell,
+    /// the quad's unsigned area for a grid cell.
     pub area: Vec<f32>,
     /// Facing of the leaf centre.
     pub front: Vec<bool>,

@@ -35,10 +35,11 @@
 //! when the density of points is uniform. An adaptive sampler's density is not: a piece
 //! just under the rate and a piece just over it differ by up to 4× in points per pixel
 //! (more with the optimised mode's exact-size dicing), so counted α would show the
-//! subdivision pattern. Instead, each *leaf* piece (pruned at Step 4, or the sub-cells of a
-//! diced grid) sends its boundary polygon in 2D pixel space — the octagon through its nine
-//! points, or a grid cell's quad — with its projected area (the four sub-quads by the
-//! shoelace formula), front- or back-facing by its centre's facing; the film cuts the
+//! subdivision pattern. Instead, each *leaf* piece (pruned at Step 4, or the shading cells
+//! of a diced grid) sends its boundary polygon in 2D pixel space — the octagon through its
+//! nine points, a dice's shading cell's boundary through its sampling points, or a grid
+//! cell's quad — with its projected area (its sub-quads by the shoelace formula), front- or
+//! back-facing by one of its points' facing; the film cuts the
 //! polygon along the pixel grid, so each pixel receives the exact area inside it. The coverage summed over an unoccluded primitive is then its projected
 //! area, whatever the density; the film divides by the pixel area (through its filter) to
 //! get α. Colour and depth remain weighted averages of the sent points, as the thesis has

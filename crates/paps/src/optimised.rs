@@ -614,6 +614,10 @@ impl Dice {
                 }
             }
         }
+        if ru <= 2 && rv <= 2 && ru * rv > 1 {
+            self.cover_shading_cells(lat, b, st);
+            return;
+        }
         // Step 6, coverage: one sample per lattice cell, its area by the diagonals'
         // cross product (the shoelace formula of a quadrilateral), at the mean of its
         // corners, with its first corner's facing, and its quad as the polygon.
@@ -705,6 +709,82 @@ impl Dice {
             st.coverage_samples += (cv.x.len() - at) as u64;
             st.front_area += front_sum;
             st.back_area += back_sum + dropped;
+        }
+    }
+}
+
+impl Dice {
+    /// Step 6, coverage, one sample per *shading* cell (for `ru, rv ≤ 2`): its polygon is
+    /// the cell's boundary through its `2 (ru + rv) ≤ 8` sampling points (a h b g d i c e
+    /// for a 2 × 2 cell, as a leaf's octagon), padded with its last vertex; its area the
+    /// sum of its sampling sub-quads' unsigned areas; its centre the mean of its four
+    /// corners; its facing its first corner's. The polygons tile the same region as the
+    /// sampling cells' quads would (they share the lattice's vertices), with a quarter of
+    /// the samples at PixelSamples 2: the object image clips and filters each sample over
+    /// the pixels it touches, and that was the adaptive sampler's largest cost over the
+    /// uniform one (whose cells are shading-sized).
+    fn cover_shading_cells(&self, lat: &Geo, b: &mut SentBatch, st: &mut Stats) {
+        let Dims { nu, ru, rv, .. } = self.d;
+        let (mu, mv) = self.d.shading();
+        let (w, ru, rv) = (nu as usize + 1, ru as usize, rv as usize);
+        let at = |k: usize, l: usize| self.lat + l * w + k;
+        let xy = |n: usize| [lat.x[n], lat.y[n]];
+        let cv = &mut b.coverage;
+        let mut boundary = [0usize; POLY_VERTICES];
+        for ll in 0..mv as usize {
+            for c in 0..mu as usize {
+                let (k0, l0) = (c * ru, ll * rv);
+                // The boundary, clockwise in u-v from the first corner.
+                let mut nb = 0;
+                for k in k0..k0 + ru {
+                    boundary[nb] = at(k, l0);
+                    nb += 1;
+                }
+                for l in l0..l0 + rv {
+                    boundary[nb] = at(k0 + ru, l);
+                    nb += 1;
+                }
+                for k in (k0 + 1..=k0 + ru).rev() {
+                    boundary[nb] = at(k, l0 + rv);
+                    nb += 1;
+                }
+                for l in (l0 + 1..=l0 + rv).rev() {
+                    boundary[nb] = at(k0, l);
+                    nb += 1;
+                }
+                let inner = (ru == 2 && rv == 2).then(|| at(k0 + 1, l0 + 1));
+                if !boundary[..nb].iter().chain(&inner).all(|&n| lat.finite(n)) {
+                    continue;
+                }
+                let mut area = 0.0f64;
+                for l in l0..l0 + rv {
+                    for k in k0..k0 + ru {
+                        let (a, b, d, c) = (at(k, l), at(k + 1, l), at(k + 1, l + 1), at(k, l + 1));
+                        area += measure::quad_area(xy(a), xy(b), xy(d), xy(c));
+                    }
+                }
+                let corners = [
+                    at(k0, l0),
+                    at(k0 + ru, l0),
+                    at(k0 + ru, l0 + rv),
+                    at(k0, l0 + rv),
+                ];
+                let mean = |f: &[f32]| corners.iter().map(|&n| f[n]).sum::<f32>() * 0.25;
+                let front = lat.front[corners[0]];
+                if self.one_sided && !front {
+                    st.back_area += area;
+                    continue;
+                }
+                let poly: [[f32; 2]; POLY_VERTICES] =
+                    std::array::from_fn(|v| xy(boundary[v.min(nb - 1)]));
+                cv.push(
+                    [mean(&lat.x), mean(&lat.y), mean(&lat.z)],
+                    area as f32,
+                    front,
+                    &poly,
+                );
+                st.add_area(area, front);
+            }
         }
     }
 }

@@ -56,6 +56,8 @@ fn square_table_and_image() {
     assert_eq!(st.shaded, 4349);
     assert_eq!(st.sent, 129 * 129);
     assert_eq!(st.interpolated, 129 * 129 - 65 * 65);
+    // One coverage sample per shading cell (an octagon through its sampling points).
+    assert_eq!(st.coverage_samples, 4 * 32 * 32);
     assert!((st.projected_area() - 4096.0).abs() < 1e-3);
     assert!(st.oversampling().unwrap() < 1.07);
     for py in 8..72 {
@@ -93,6 +95,8 @@ fn thin_strip_splits_two_ways() {
     // 8 dices of 64 × 4 sampling intervals: a 513 × 5 lattice in all.
     assert_eq!(st.sent, 513 * 5);
     assert_eq!(assert_each_once(&rec), 513 * 5);
+    // Shading cells of 2 × 2 sampling cells: 256 × 2 of them, each one sample.
+    assert_eq!(st.coverage_samples, 256 * 2);
     assert!((st.projected_area() - 512.0).abs() < 1e-3);
 }
 
