@@ -3,10 +3,15 @@
 //! plus compositing of the object image into a 1920 x 1080 scene; and of
 //! `ObjectImage::send_coverage` (leaf polygons cut along the pixel grid), polygons per second.
 //!
-//! Run: `cargo bench -p film --bench send`.
+//! And of a whole 1920 x 1080 frame of points and of coverage in sampler-sized sends, in
+//! rayon pools of 1 and 2 threads (`frame/...`, with medians printed at the end): the
+//! figure for issue 3's parallel speed-up of Step 6.
+//!
+//! Run: `cargo bench -p film --bench send` (only the frame: `... -- frame`).
 
 use std::hint::black_box;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use film::{
@@ -163,4 +168,165 @@ fn bench_coverage(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench, bench_coverage);
-criterion_main!(benches);
+
+/// A full 1920 × 1080 frame as a sampler sends it: a jittered lattice of 2 × 2 points per
+/// pixel and, over the same area, leaf octagons of about a pixel across (one per pixel,
+/// so a quarter as many as points, sheared and jittered so that most straddle cells), both
+/// in row-major order and in sends of the size one sampler step makes (256 Ki points,
+/// 64 Ki octagons).
+struct Frame {
+    x: Vec<f32>,
+    y: Vec<f32>,
+    px: Vec<f32>,
+    py: Vec<f32>,
+    /// Shared per-item values, one send long: z, colour, opacity, facing.
+    z: Vec<f32>,
+    c: Vec<f32>,
+    front: Vec<bool>,
+}
+
+const FRAME: (u32, u32) = (1920, 1080);
+const SEND_POINTS: usize = 256 * 1024;
+const SEND_POLYGONS: usize = 64 * 1024;
+
+/// A hash of an index to `[0, 1)`, for jitter that is the same on every run.
+fn jitter(k: usize, salt: u64) -> f32 {
+    let mut h = (k as u64 ^ salt).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    h ^= h >> 29;
+    h = h.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    h ^= h >> 32;
+    (h >> 40) as f32 / (1u64 << 24) as f32
+}
+
+fn frame() -> Frame {
+    let (w, h) = (FRAME.0 as usize, FRAME.1 as usize);
+    let mut f = Frame {
+        x: Vec::with_capacity(4 * w * h),
+        y: Vec::with_capacity(4 * w * h),
+        px: Vec::with_capacity(COVERAGE_VERTICES * w * h),
+        py: Vec::with_capacity(COVERAGE_VERTICES * w * h),
+        z: (0..SEND_POINTS).map(|k| 0.3 + 0.4 * jitter(k, 5)).collect(),
+        c: (0..SEND_POINTS).map(|k| jitter(k, 6)).collect(),
+        front: vec![true; SEND_POINTS],
+    };
+    for j in 0..2 * h {
+        for i in 0..2 * w {
+            let k = j * 2 * w + i;
+            f.x.push((i as f32 + jitter(k, 1)) * 0.5);
+            f.y.push((j as f32 + jitter(k, 2)) * 0.5);
+        }
+    }
+    for j in 0..h {
+        for i in 0..w {
+            let k = j * w + i;
+            let (cx, cy) = (i as f32 + jitter(k, 3), j as f32 + jitter(k, 4));
+            // An octagon of radius 0.5 to 1 px, sheared a little.
+            let r = 0.5 + 0.5 * jitter(k, 7);
+            for v in 0..COVERAGE_VERTICES {
+                let a = v as f32 * std::f32::consts::TAU / COVERAGE_VERTICES as f32;
+                let (dx, dy) = (r * a.cos(), r * a.sin());
+                f.px.push(cx + dx + 0.2 * dy);
+                f.py.push(cy + dy);
+            }
+        }
+    }
+    f
+}
+
+impl Frame {
+    fn point_sends(&self) -> Vec<PointBatch<'_>> {
+        (0..self.x.len())
+            .step_by(SEND_POINTS)
+            .map(|s| {
+                let e = (s + SEND_POINTS).min(self.x.len());
+                let n = e - s;
+                PointBatch {
+                    x: &self.x[s..e],
+                    y: &self.y[s..e],
+                    z: &self.z[..n],
+                    color: [&self.c[..n], &self.c[..n], &self.c[..n]],
+                    opacity: [&self.c[..n], &self.c[..n], &self.c[..n]],
+                    front: &self.front[..n],
+                }
+            })
+            .collect()
+    }
+
+    fn coverage_sends(&self) -> Vec<CoverageBatch<'_>> {
+        let polygons = self.px.len() / COVERAGE_VERTICES;
+        (0..polygons)
+            .step_by(SEND_POLYGONS)
+            .map(|s| {
+                let e = (s + SEND_POLYGONS).min(polygons);
+                let (vs, ve) = (s * COVERAGE_VERTICES, e * COVERAGE_VERTICES);
+                CoverageBatch {
+                    poly_x: &self.px[vs..ve],
+                    poly_y: &self.py[vs..ve],
+                    z: &self.z[..e - s],
+                    front: &self.front[..e - s],
+                }
+            })
+            .collect()
+    }
+}
+
+/// The full frame's points, then its coverage, through the default gaussian 2×2, in rayon
+/// pools of 1 and 2 threads; prints each case's median time per frame.
+fn bench_frame(c: &mut Criterion) {
+    let f = frame();
+    let (points, coverage) = (f.point_sends(), f.coverage_sends());
+    let filter = Arc::new(PixelFilter::renderman_default());
+    let full = PixelRect::frame(FRAME.0, FRAME.1);
+    let bounds = [0.0, 0.0, FRAME.0 as f32, FRAME.1 as f32];
+    let mut medians = Vec::new();
+    let mut g = c.benchmark_group("frame");
+    g.sample_size(10);
+    g.measurement_time(std::time::Duration::from_secs(8));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        for what in ["points", "coverage"] {
+            let mut times = Vec::new();
+            g.bench_function(format!("{what}-gaussian-2-{threads}t"), |b| {
+                b.iter_custom(|iters| {
+                    let mut total = Duration::ZERO;
+                    for _ in 0..iters {
+                        let mut img =
+                            ObjectImage::new(bounds, full, filter.clone(), Sides::One, 4.0)
+                                .unwrap();
+                        let start = Instant::now();
+                        pool.install(|| {
+                            for send in &points {
+                                if what == "points" {
+                                    black_box(img.send_all(std::slice::from_ref(send)).unwrap());
+                                }
+                            }
+                            for send in &coverage {
+                                if what == "coverage" {
+                                    black_box(
+                                        img.send_coverage_all(std::slice::from_ref(send)).unwrap(),
+                                    );
+                                }
+                            }
+                        });
+                        let t = start.elapsed();
+                        times.push(t);
+                        total += t;
+                    }
+                    total
+                })
+            });
+            times.sort();
+            medians.push((what, threads, times[times.len() / 2]));
+        }
+    }
+    g.finish();
+    for (what, threads, t) in medians {
+        eprintln!("frame {what}, gaussian 2x2, {threads} thread(s): median {t:.3?} per frame");
+    }
+}
+
+criterion_group!(frames, bench_frame);
+criterion_main!(benches, frames);

@@ -20,6 +20,7 @@
 //! (exact for f32 input), and each piece's area and moment are taken about its cell's centre,
 //! so a polygon far from the raster origin loses nothing to cancellation.
 
+use crate::floor::floor_f64;
 use crate::rect::PixelRect;
 
 /// One polygon's share of one pixel cell.
@@ -101,7 +102,7 @@ impl GridClipper {
             ymin = ymin.min(v[1]);
             ymax = ymax.max(v[1]);
         }
-        let floor_i = |v: f64| -> i64 { v.floor().clamp(-4.0e9, 4.0e9) as i64 };
+        let floor_i = |v: f64| -> i64 { floor_f64(v).clamp(-4.0e9, 4.0e9) as i64 };
         let i0 = floor_i(xmin).max(i64::from(cells.x0));
         let i1 = floor_i(xmax).min(i64::from(cells.x1) - 1);
         let j0 = floor_i(ymin).max(i64::from(cells.y0));
@@ -215,10 +216,8 @@ fn split(
     lo.clear();
     hi.clear();
     let (mut any_lo, mut any_hi) = (false, false);
-    let n = src.len();
-    for k in 0..n {
-        let p = src[k];
-        let q = src[(k + 1) % n];
+    for (k, &p) in src.iter().enumerate() {
+        let q = next(src, k);
         let (dp, dq) = (p[axis] - c, q[axis] - c);
         if dp <= 0.0 {
             lo.push(p);
@@ -237,14 +236,23 @@ fn split(
     (any_lo, any_hi)
 }
 
+/// The vertex after `k` in the closed polygon `poly` (`k` in range). Not `(k + 1) % n`:
+/// a division per vertex was a visible share of the clipping time.
+#[inline(always)]
+fn next(poly: &[[f64; 2]], k: usize) -> [f64; 2] {
+    match poly.get(k + 1) {
+        Some(&q) => q,
+        None => poly[0],
+    }
+}
+
 /// Replaces `poly` by its part on the high side of `coord[axis] = c`; whether that part
 /// has any area. `tmp` is scratch.
 fn keep_high(poly: &mut Vec<[f64; 2]>, tmp: &mut Vec<[f64; 2]>, axis: usize, c: f64) -> bool {
     tmp.clear();
     let mut any = false;
-    let n = poly.len();
-    for k in 0..n {
-        let (p, q) = (poly[k], poly[(k + 1) % n]);
+    for (k, &p) in poly.iter().enumerate() {
+        let q = next(poly, k);
         let (dp, dq) = (p[axis] - c, q[axis] - c);
         if dp >= 0.0 {
             tmp.push(p);
@@ -275,9 +283,8 @@ fn piece(poly: &[[f64; 2]], cx: f64, cy: f64) -> Option<Piece> {
         return None;
     }
     let (mut a, mut mx, mut my) = (0.0, 0.0, 0.0);
-    for k in 0..n {
-        let p = poly[k];
-        let q = poly[(k + 1) % n];
+    for (k, &p) in poly.iter().enumerate() {
+        let q = next(poly, k);
         let (px, py, qx, qy) = (p[0] - cx, p[1] - cy, q[0] - cx, q[1] - cy);
         let cross = px * qy - qx * py;
         a += cross;

@@ -22,6 +22,7 @@ pub mod composite;
 pub mod display;
 pub mod error;
 pub mod filter;
+mod floor;
 pub mod image;
 pub mod object;
 pub mod quantize;

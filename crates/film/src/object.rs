@@ -576,7 +576,7 @@ pub(crate) fn square_overlap(c1: [f32; 2], s1: f32, c2: [f32; 2], s2: f32) -> f3
 mod bands;
 mod splat;
 
-pub use bands::{BAND_ROWS, Banding};
+pub use bands::Banding;
 
 #[cfg(test)]
 mod tests;

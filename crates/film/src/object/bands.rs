@@ -42,8 +42,8 @@ use crate::clip::GridClipper;
 /// thousand items or more, serial otherwise.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Banding {
-    /// Bands of [`BAND_ROWS`] rows when the rayon pool has more than one thread and the
-    /// send is large enough; serial otherwise.
+    /// Bands (a few per thread over the rows the send reaches) when the rayon pool has
+    /// more than one thread and the send is large enough; serial otherwise.
     #[default]
     Auto,
     /// One band, on the calling thread.
@@ -53,9 +53,14 @@ pub enum Banding {
     Bands(usize),
 }
 
-/// Rows per band under [`Banding::Auto`]: with the gaussian 2×2 a point reaches two rows,
-/// so about one point in sixteen is listed in two bands.
-pub const BAND_ROWS: i32 = 16;
+/// Bands per pool thread under [`Banding::Auto`], over the rows a send reaches (more than
+/// one, for balance: the other threads may be busy sampling).
+const BANDS_PER_THREAD: usize = 4;
+/// Fewest rows per band under [`Banding::Auto`]: with the gaussian 2×2 a point reaches two
+/// rows, so at most one point in four is listed (and classified) in two bands.
+const MIN_BAND_ROWS: i32 = 4;
+/// Most rows per band under [`Banding::Auto`].
+const MAX_BAND_ROWS: i32 = 16;
 /// Points per binning chunk.
 const POINT_CHUNK: usize = 4096;
 /// Coverage samples per cutting and binning chunk.
@@ -65,61 +70,33 @@ const PAR_MIN_POINTS: usize = 4096;
 /// Fewest coverage samples in a send for [`Banding::Auto`] to go parallel.
 const PAR_MIN_SAMPLES: usize = 1024;
 
-/// One chunk's items listed per band: band `b0 + k` has `items[offsets[k]..offsets[k+1]]`.
+/// One chunk's items listed per band of the image, each list in item order.
 #[derive(Debug)]
 struct Bins<T> {
-    b0: usize,
-    offsets: Vec<u32>,
-    items: Vec<T>,
+    lists: Vec<Vec<T>>,
 }
 
 impl<T: Copy> Bins<T> {
-    /// Lists `(item, first band, last band)` per band, keeping their order.
-    fn build(tagged: &[(T, usize, usize)]) -> Self {
-        let (mut b0, mut b1) = (usize::MAX, 0);
-        for &(_, lo, hi) in tagged {
-            b0 = b0.min(lo);
-            b1 = b1.max(hi);
+    /// No items yet, for an image of `bands` bands.
+    fn new(bands: usize) -> Self {
+        Self {
+            lists: (0..bands).map(|_| Vec::new()).collect(),
         }
-        if b0 > b1 {
-            return Self {
-                b0: 0,
-                offsets: vec![0],
-                items: Vec::new(),
-            };
-        }
-        let nb = b1 - b0 + 1;
-        let mut offsets = vec![0u32; nb + 1];
-        for &(_, lo, hi) in tagged {
-            for b in lo..=hi {
-                offsets[b - b0 + 1] += 1;
+    }
+
+    /// Lists `t` in bands `lo..=hi` (those past the image's are ignored).
+    #[inline]
+    fn push(&mut self, t: T, lo: usize, hi: usize) {
+        for b in lo..=hi {
+            if let Some(list) = self.lists.get_mut(b) {
+                list.push(t);
             }
         }
-        for b in 0..nb {
-            offsets[b + 1] += offsets[b];
-        }
-        let mut fill: Vec<u32> = offsets[..nb].to_vec();
-        let total = offsets[nb] as usize;
-        // Every slot is overwritten below; the first item is only a filler.
-        let mut items: Vec<T> = vec![tagged[0].0; total];
-        for &(t, lo, hi) in tagged {
-            for b in lo..=hi {
-                let f = &mut fill[b - b0];
-                items[*f as usize] = t;
-                *f += 1;
-            }
-        }
-        Self { b0, offsets, items }
     }
 
     /// The items listed for band `b`, in order.
     fn band(&self, b: usize) -> &[T] {
-        match b.checked_sub(self.b0) {
-            Some(k) if k + 1 < self.offsets.len() => {
-                &self.items[self.offsets[k] as usize..self.offsets[k + 1] as usize]
-            }
-            _ => &[],
-        }
+        self.lists.get(b).map_or(&[], |l| l.as_slice())
     }
 
     fn has(&self, b: usize) -> bool {
@@ -145,8 +122,14 @@ impl ObjectImage {
         }
     }
 
-    /// Rows per band for a send of `work` items, or `None` for the serial path.
-    fn band_rows(&self, work: usize, min_work: usize) -> Option<i32> {
+    /// Rows per band for a send of `work` items whose coordinates `ys` span some rows, or
+    /// `None` for the serial path.
+    fn band_rows<'a>(
+        &self,
+        work: usize,
+        min_work: usize,
+        ys: impl Iterator<Item = &'a [f32]>,
+    ) -> Option<i32> {
         let rows = self.rect.height().max(1) as i64;
         match self.banding {
             Banding::Serial => None,
@@ -155,7 +138,21 @@ impl ObjectImage {
                 Some(((rows + k - 1) / k) as i32)
             }
             Banding::Auto => {
-                (rayon::current_num_threads() > 1 && work >= min_work).then_some(BAND_ROWS)
+                let threads = rayon::current_num_threads();
+                if threads < 2 || work < min_work {
+                    return None;
+                }
+                // A few bands per thread over the rows the send reaches, for balance: a
+                // sampler step's send is spatially local, often a strip of a few dozen rows.
+                let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+                for y in ys.flatten().filter(|y| y.is_finite()) {
+                    lo = lo.min(*y);
+                    hi = hi.max(*y);
+                }
+                let (_, hy) = self.filter.radius();
+                let span = f64::from((hi - lo).max(0.0) + 2.0 * hy + 2.0).min(rows as f64);
+                let per = (threads * BANDS_PER_THREAD) as f64;
+                Some(((span / per).ceil() as i32).clamp(MIN_BAND_ROWS, MAX_BAND_ROWS))
             }
         }
     }
@@ -193,7 +190,7 @@ impl ObjectImage {
     /// Step 6 for several batches in order (see [`ObjectImage::send`]); the batches must
     /// have been checked and the image must not be empty.
     pub(super) fn send_checked(&mut self, batches: &[PointBatch<'_>], n: usize) -> SendStats {
-        let stats = match self.band_rows(n, PAR_MIN_POINTS) {
+        let stats = match self.band_rows(n, PAR_MIN_POINTS, batches.iter().map(|b| b.y)) {
             None => self.points_serial(batches),
             Some(h) => self.points_parallel(batches, n, h),
         };
@@ -239,6 +236,7 @@ impl ObjectImage {
         let filter = self.filter.clone();
         let radius = filter.radius();
         let band_of = |row: i32| ((row - g.rect.y0) / h) as usize;
+        let nbands = (g.rect.height() as usize).div_ceil(h as usize);
         // Chunks: (batch, first point, end, index in the send of the batch's first point).
         let mut chunks = Vec::new();
         let mut base = 0;
@@ -255,7 +253,7 @@ impl ObjectImage {
             .map(|&(bi, s, e, _)| {
                 let batch = &batches[bi];
                 let mut stats = SendStats::default();
-                let mut tagged = Vec::with_capacity(e - s);
+                let mut bins = Bins::new(nbands);
                 for k in s..e {
                     match classify(&g, radius, batch, k) {
                         Class::OutsideVolume => stats.outside_volume += 1,
@@ -268,12 +266,12 @@ impl ObjectImage {
                             let (lo, hi) = reach.rows();
                             if lo < hi {
                                 stats.tallied += u64::from(reach.owns());
-                                tagged.push(((k - s) as u32, band_of(lo), band_of(hi - 1)));
+                                bins.push((k - s) as u32, band_of(lo), band_of(hi - 1));
                             }
                         }
                     }
                 }
-                (Bins::build(&tagged), stats)
+                (bins, stats)
             })
             .collect();
         // 2. Splat, band by band.
@@ -320,7 +318,8 @@ impl ObjectImage {
         batches: &[CoverageBatch<'_>],
         n: usize,
     ) -> SendStats {
-        let (stats, positive) = match self.band_rows(n, PAR_MIN_SAMPLES) {
+        let ys = batches.iter().map(|b| b.poly_y);
+        let (stats, positive) = match self.band_rows(n, PAR_MIN_SAMPLES, ys) {
             None => self.coverage_serial(batches),
             Some(h) => self.coverage_parallel(batches, n, h),
         };
@@ -379,6 +378,7 @@ impl ObjectImage {
         let weights = filter.cells();
         let cells = weights.cell_range(g.rect);
         let band_of = |row: i32| ((row - g.rect.y0) / h) as usize;
+        let nbands = (g.rect.height() as usize).div_ceil(h as usize);
         let mut chunks = Vec::new();
         let mut base = 0;
         for b in batches {
@@ -394,7 +394,7 @@ impl ObjectImage {
             .map(|&(batch, s, e, base)| {
                 let mut clipper = GridClipper::default();
                 let mut stats = SendStats::default();
-                let mut tagged = Vec::new();
+                let mut bins = Bins::new(nbands);
                 for k in s..e {
                     clip_sample(
                         &mut clipper,
@@ -408,12 +408,12 @@ impl ObjectImage {
                         |p| {
                             let (q0, q1) = piece_rows(weights, g.rect, &p);
                             if q0 <= q1 {
-                                tagged.push((p, band_of(q0), band_of(q1)));
+                                bins.push(p, band_of(q0), band_of(q1));
                             }
                         },
                     );
                 }
-                (Bins::build(&tagged), stats)
+                (bins, stats)
             })
             .collect();
         // 2. Splat, band by band.
@@ -682,17 +682,25 @@ mod tests {
 
     #[test]
     fn bins_list_items_per_band_in_order() {
-        // Items 0..5 reaching bands (2..=3), (3), (5..=6), (2), (3..=5).
-        let tagged = [(0, 2, 3), (1, 3, 3), (2, 5, 6), (3, 2, 2), (4, 3, 5)];
-        let bins = Bins::build(&tagged);
+        // Items 0..5 reaching bands (2..=3), (3), (5..=6), (2), (3..=5), (6..=9) of 8.
+        let mut bins = Bins::new(8);
+        for (t, lo, hi) in [
+            (0, 2, 3),
+            (1, 3, 3),
+            (2, 5, 6),
+            (3, 2, 2),
+            (4, 3, 5),
+            (5, 6, 9),
+        ] {
+            bins.push(t, lo, hi);
+        }
         assert_eq!(bins.band(1), &[] as &[i32]);
         assert_eq!(bins.band(2), &[0, 3]);
         assert_eq!(bins.band(3), &[0, 1, 4]);
         assert_eq!(bins.band(4), &[4]);
         assert_eq!(bins.band(5), &[2, 4]);
-        assert_eq!(bins.band(6), &[2]);
-        assert_eq!(bins.band(7), &[] as &[i32]);
-        let empty = Bins::<i32>::build(&[]);
-        assert!(!empty.has(0) && !empty.has(3));
+        assert_eq!(bins.band(6), &[2, 5]);
+        assert_eq!(bins.band(7), &[5]);
+        assert!(!bins.has(8) && !bins.has(0));
     }
 }

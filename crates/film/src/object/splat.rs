@@ -12,6 +12,7 @@ use super::{ACC, COVERAGE_VERTICES, CoverageBatch, PointBatch, SendStats, TAL, c
 use crate::cellfilter::CellWeights;
 use crate::clip::{GridClipper, signed_area};
 use crate::filter::PixelFilter;
+use crate::floor::floor_f32;
 use crate::rect::PixelRect;
 
 /// What a send needs of the image, shared by its bands.
@@ -97,12 +98,14 @@ pub(super) fn classify(g: &Geometry, h: (f32, f32), batch: &PointBatch<'_>, k: u
         return Class::Culled;
     };
     let rect = g.rect;
-    let (pi, pj) = (clamp_i32(x.floor()), clamp_i32(y.floor()));
+    let (pi, pj) = (clamp_i32(floor_f32(x)), clamp_i32(floor_f32(y)));
     let in_frame = g.frame.contains(pi, pj);
     let in_rect = rect.contains(pi, pj);
     // The footprint: pixels whose centre c has -h < c - p <= h, in the image.
-    let lo = |v: f32, h: f32, min: i32| clamp_i32((v - h - 0.5).floor()).saturating_add(1).max(min);
-    let hi = |v: f32, h: f32, max: i32| clamp_i32((v + h - 0.5).floor()).saturating_add(1).min(max);
+    let lo =
+        |v: f32, h: f32, min: i32| clamp_i32(floor_f32(v - h - 0.5)).saturating_add(1).max(min);
+    let hi =
+        |v: f32, h: f32, max: i32| clamp_i32(floor_f32(v + h - 0.5)).saturating_add(1).min(max);
     Class::Point {
         reach: Reach {
             side,
@@ -152,8 +155,8 @@ pub(super) fn splat_point(
         let p = (pj - band.y0) as usize * rw + (pi - rect.x0) as usize;
         let t = &mut band.tally[(p * ns + side) * TAL..][..TAL];
         t[0] += 1.0;
-        t[1] += x - x.floor();
-        t[2] += y - y.floor();
+        t[1] += x - floor_f32(x);
+        t[2] += y - floor_f32(y);
         t[3] += z;
         t[4] += c[0];
         t[5] += c[1];
