@@ -89,6 +89,24 @@ pub fn make_cube_face_environment(
     write(&refs, output, Kind::CubeFace { fov }, &spec)
 }
 
+/// The wrap mode a request names, or an error that lists the valid ones.
+pub fn parse_wrap(name: &str) -> Result<Wrap> {
+    Wrap::parse(name).ok_or_else(|| {
+        TextureError::invalid(format!(
+            "unknown wrap mode \"{name}\" (want \"periodic\", \"clamp\" or \"black\")"
+        ))
+    })
+}
+
+/// The filter a request names, or an error that lists the valid ones.
+pub fn parse_filter(name: &str) -> Result<Filter> {
+    Filter::parse(name).ok_or_else(|| {
+        TextureError::invalid(format!(
+            "unknown filter \"{name}\" (want \"box\", \"triangle\", \"catmull-rom\", \"b-spline\", \"gaussian\" or \"sinc\")"
+        ))
+    })
+}
+
 fn checked_spec(
     swrap: Wrap,
     twrap: Wrap,
@@ -148,4 +166,19 @@ fn write(images: &[&Image], output: &Path, kind: Kind, spec: &MipSpec) -> Result
         depth.unwrap_or(crate::Depth::F32),
         TILE,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn request_names_parse_or_say_what_is_valid() {
+        assert_eq!(parse_wrap("clamp").unwrap(), Wrap::Clamp);
+        assert_eq!(parse_filter("catmull-rom").unwrap(), Filter::CatmullRom);
+        let e = parse_wrap("mirror").unwrap_err().to_string();
+        assert!(e.contains("mirror") && e.contains("periodic"), "{e}");
+        let e = parse_filter("lanczos").unwrap_err().to_string();
+        assert!(e.contains("lanczos") && e.contains("gaussian"), "{e}");
+    }
 }
