@@ -42,7 +42,8 @@ pub use filter::Filter;
 pub use image::{Depth, Image};
 pub use lookup::{Footprint, FootprintBuf, LookupOptions};
 pub use make::{
-    make_bump, make_cube_face_environment, make_latlong_environment, make_texture, write_texture,
+    make_bump, make_cube_face_environment, make_latlong_environment, make_texture, parse_filter,
+    parse_wrap, write_texture,
 };
 pub use meta::{Kind, Meta};
 pub use mip::{MipSpec, build_pyramid};
