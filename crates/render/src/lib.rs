@@ -22,6 +22,7 @@
 
 mod job;
 pub mod output;
+mod pipeline;
 mod renderer;
 pub mod sampler;
 pub mod shading;

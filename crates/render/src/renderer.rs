@@ -1,10 +1,10 @@
 //! [`Renderer`]: the `ri::Sink` that turns a world block into images.
 //!
-//! Streaming with several primitives in flight (the thesis's MIMD future work): primitives
-//! are buffered up to [`RenderConfig::in_flight`], rendered in parallel with rayon (each one's
-//! sampler is itself parallel inside), and their layers composited in stream order; the
-//! buffer is flushed when full and at `WorldEnd`. Layers are finalized independently and
-//! composited in order, so the image does not depend on the number of threads or on
+//! Streaming with several primitives in flight (the thesis's MIMD future work): each
+//! primitive becomes a job handed to the rayon pool at once ([`crate::pipeline`]), up to
+//! [`RenderConfig::in_flight`] outstanding, while the caller goes on reading the RIB; each
+//! one's sampler is itself parallel inside. Finished layers are taken back and composited
+//! in stream order, so the image does not depend on the number of threads or on
 //! scheduling: same RIB, same bytes.
 //!
 //! Messages: problems found while rendering (an unknown filter, a primitive type not
@@ -18,12 +18,12 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use film::{FilterKind, FloatImage, Hider, PixelFilter, SceneImage};
-use rayon::prelude::*;
 use ri::{Attributes, Options, Primitive, Sink, SinkError};
 use rib::Location;
 
-use crate::job::{FrameSetup, Job};
+use crate::job::{Done, FrameSetup, Job};
 use crate::output;
+use crate::pipeline::Pipeline;
 use crate::sampler::Sampler;
 use crate::shading::ShaderCache;
 use crate::stats::PrimStats;
@@ -33,16 +33,16 @@ use crate::vars::PrimVars;
 /// How the renderer schedules its work.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RenderConfig {
-    /// Primitives buffered and rendered at once (≥ 1).
+    /// Most primitives in flight at once: handed to the pool, not yet composited (≥ 1).
     pub in_flight: usize,
-    /// Print a line to standard error after each flushed batch of primitives.
+    /// Print a line to standard error after every 1,000 primitives composited.
     pub progress: bool,
 }
 
 impl Default for RenderConfig {
     fn default() -> Self {
         RenderConfig {
-            in_flight: 16,
+            in_flight: 32,
             progress: false,
         }
     }
@@ -72,15 +72,17 @@ impl std::fmt::Display for Notice {
 #[derive(Debug)]
 struct World {
     options: Arc<Options>,
-    setup: FrameSetup,
     hider: Hider,
     scene: SceneImage,
-    pending: Vec<Job>,
+    jobs: Pipeline<Job, Finished>,
     next_index: usize,
     /// The render's shaders and textures, made at the world's first primitive (whose file
     /// names the directory textures are looked for in first).
     shaders: Option<ShaderCache>,
 }
+
+/// A job back from the pipeline, with its outcome.
+type Finished = (Job, Result<Done, String>);
 
 /// The texture search of a render: the directory of the RIB file the world's first
 /// primitive was read from (`Location::file`; nothing for the API or standard input), then
@@ -165,20 +167,16 @@ impl Renderer {
         });
     }
 
-    /// Renders the buffered primitives in parallel and composites them in stream order.
-    fn flush(&mut self) {
-        let Some(world) = self.world.as_mut() else {
-            return;
-        };
-        if world.pending.is_empty() {
+    /// Composites finished jobs (given in stream order) and records their statistics.
+    fn absorb(&mut self, finished: Vec<Finished>) {
+        if finished.is_empty() {
             return;
         }
-        let jobs = std::mem::take(&mut world.pending);
-        let setup = &world.setup;
-        let results: Vec<_> = jobs.par_iter().map(|j| j.run(setup)).collect();
         let mut layers = Vec::new();
         let mut failures = Vec::new();
-        for (job, result) in jobs.iter().zip(results) {
+        let before = self.rendered;
+        for (job, result) in finished {
+            self.rendered += 1;
             match result {
                 Ok(done) => {
                     if let Some(l) = done.layer {
@@ -187,20 +185,21 @@ impl Renderer {
                     self.stats.push(PrimStats {
                         index: job.index,
                         request: job.request,
-                        location: job.location.clone(),
+                        location: job.location,
                         sampler: job.sampler.name(),
                         sampling: done.stats,
                     });
                 }
-                Err(e) => failures.push((job.location.clone(), job.request, e)),
+                Err(e) => failures.push((job.location, job.request, e)),
             }
         }
-        world.scene.composite_all(&layers, world.hider);
-        self.rendered += jobs.len();
+        if let Some(world) = self.world.as_mut() {
+            world.scene.composite_all(&layers, world.hider);
+        }
         for (loc, req, e) in failures {
             self.error(Some(loc), format!("{req} not rendered: {e}"));
         }
-        if self.config.progress {
+        if self.config.progress && self.rendered / 1000 != before / 1000 {
             eprintln!("stipple: {} primitives rendered", self.rendered);
         }
     }
@@ -270,18 +269,21 @@ impl Sink for Renderer {
         }
         let filter = self.filter_of(options);
         let hider = self.hider_of(options);
+        let frame = Arc::new(FrameSetup {
+            camera,
+            origin: (win.x0, win.y0),
+            size,
+            filter,
+            pixel_samples,
+        });
         self.world = Some(World {
             options: options.clone(),
-            setup: FrameSetup {
-                camera,
-                origin: (win.x0, win.y0),
-                size,
-                filter,
-                pixel_samples,
-            },
             hider,
             scene: SceneImage::new(film::PixelRect::frame(size.0, size.1)),
-            pending: Vec::new(),
+            jobs: Pipeline::new(self.config.in_flight, move |job: Job| {
+                let r = job.run(&frame);
+                (job, r)
+            }),
             next_index: 0,
             shaders: None,
         });
@@ -333,7 +335,7 @@ impl Sink for Renderer {
         let Some(world) = self.world.as_mut() else {
             return Ok(());
         };
-        world.pending.push(Job {
+        let finished = world.jobs.submit(Job {
             index,
             request,
             location: prim.location.clone(),
@@ -343,14 +345,15 @@ impl Sink for Renderer {
             attrs: attrs.clone(),
             sampler,
         });
-        if world.pending.len() >= self.config.in_flight.max(1) {
-            self.flush();
-        }
+        self.absorb(finished);
         Ok(())
     }
 
     fn world_end(&mut self) -> Result<(), SinkError> {
-        self.flush();
+        if let Some(world) = self.world.as_mut() {
+            let finished = world.jobs.finish();
+            self.absorb(finished);
+        }
         let Some(world) = self.world.take() else {
             return Ok(());
         };
