@@ -188,6 +188,41 @@ impl Illuminance {
         });
     }
 
+    /// `diffuse(N)` and `specular(N, V, roughness)` together, in one pass over the lights
+    /// (each light's `L` normalized once for both): what plastic needs. The results are
+    /// those of [`Illuminance::diffuse`] and [`Illuminance::specular`].
+    pub fn diffuse_specular(
+        &self,
+        n: V3<'_>,
+        view: V3<'_>,
+        roughness: f32,
+        diffuse: V3Mut<'_>,
+        specular: V3Mut<'_>,
+    ) {
+        let [dr, dg, db] = diffuse;
+        let [sr, sg, sb] = specular;
+        for c in [&mut *dr, &mut *dg, &mut *db, &mut *sr, &mut *sg, &mut *sb] {
+            c.fill(0.0);
+        }
+        let power = Power::new(1.0 / roughness);
+        let count = view[0].len().min(view[1].len()).min(view[2].len());
+        self.hemisphere(n, |k, ln, cl| {
+            let nk = at(n, k);
+            let w = ln.dot(nk);
+            dr[k] += cl.x * w;
+            dg[k] += cl.y * w;
+            db[k] += cl.z * w;
+            if k >= count {
+                return;
+            }
+            let h = (ln + at(view, k)).normalize_or_zero();
+            let w = power.of(nk.dot(h).max(0.0));
+            sr[k] += cl.x * w;
+            sg[k] += cl.y * w;
+            sb[k] += cl.z * w;
+        });
+    }
+
     /// `specular(N, V, roughness)`: Σ `Cl · max(0, N · H)^(1/roughness)` with
     /// `H = normalize(normalize(L) + V)` over the lights in the hemisphere about `N`
     /// (RISpec 3.2, `specularbrdf`). `roughness` must be positive.
@@ -241,6 +276,67 @@ impl Power {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Two lights for points with various normals: a distant one and an ambient one.
+    #[derive(Debug)]
+    struct Fixed(Emission, Vec3, Vec3);
+
+    impl LightShader for Fixed {
+        fn emission(&self) -> Emission {
+            self.0
+        }
+
+        fn illuminate(&self, _: LightInput<'_>, out: LightOut<'_>) {
+            for (c, (l, cl)) in out.l.into_iter().zip(out.cl).enumerate() {
+                l.fill(self.1[c]);
+                cl.fill(self.2[c]);
+            }
+        }
+    }
+
+    #[test]
+    fn diffuse_specular_is_diffuse_and_specular() {
+        let lights: Vec<Arc<dyn LightShader>> = vec![
+            Arc::new(Fixed(
+                Emission::Solar,
+                Vec3::new(0.3, 0.2, -1.0),
+                Vec3::new(1.0, 0.5, 0.25),
+            )),
+            Arc::new(Fixed(Emission::Ambient, Vec3::ZERO, Vec3::ONE)),
+            Arc::new(Fixed(
+                Emission::Positional,
+                Vec3::new(-1.0, 0.0, -0.2),
+                Vec3::ONE,
+            )),
+        ];
+        let n = 5;
+        let p = [vec![0.0; n], vec![0.0; n], vec![1.0; n]];
+        let illum = Illuminance::gather(&lights, [&p[0], &p[1], &p[2]]);
+        let nx: Vec<f32> = (0..n).map(|k| k as f32 * 0.4 - 0.8).collect();
+        let ny = vec![0.1; n];
+        let nz = vec![-1.0f32; n];
+        let norm: Vec<f32> = (0..n)
+            .map(|k| (nx[k] * nx[k] + 0.01 + 1.0).sqrt())
+            .collect();
+        let nn: [Vec<f32>; 3] = [
+            (0..n).map(|k| nx[k] / norm[k]).collect(),
+            (0..n).map(|k| ny[k] / norm[k]).collect(),
+            (0..n).map(|k| nz[k] / norm[k]).collect(),
+        ];
+        let nv = [&nn[0][..], &nn[1][..], &nn[2][..]];
+        let v = [&[0.0f32; 5][..], &[0.0; 5][..], &[-1.0; 5][..]];
+        let mut both: [Vec<f32>; 6] = std::array::from_fn(|_| vec![0.0; n]);
+        let mut one: [Vec<f32>; 6] = std::array::from_fn(|_| vec![0.0; n]);
+        {
+            let [a, b, c, d, e, f] = &mut both;
+            illum.diffuse_specular(nv, v, 0.25, [a, b, c], [d, e, f]);
+            let [a, b, c, d, e, f] = &mut one;
+            illum.diffuse(nv, [a, b, c]);
+            illum.specular(nv, v, 0.25, [d, e, f]);
+        }
+        assert_eq!(both, one);
+        assert!(both[0].iter().any(|&x| x > 0.0) && both[3].iter().any(|&x| x > 0.0));
+    }
 
     #[test]
     fn whole_powers_agree_with_powf() {

@@ -204,10 +204,18 @@ impl Plastic {
         }
         let illum = Illuminance::gather(lights, input.p);
         let nf = nf(input);
-        let (amb, diff) = ambient_diffuse(&nf, &illum);
         let v = view_dir(input);
+        let mut amb = zeros3(n);
+        let mut diff = zeros3(n);
         let mut spec = zeros3(n);
-        illum.specular(view3(&nf), view3(&v), self.roughness, mut3(&mut spec));
+        illum.ambient(mut3(&mut amb));
+        illum.diffuse_specular(
+            view3(&nf),
+            view3(&v),
+            self.roughness,
+            mut3(&mut diff),
+            mut3(&mut spec),
+        );
         copy_os(input, out);
         let sc = self.specularcolor.to_array();
         for c in 0..3 {
