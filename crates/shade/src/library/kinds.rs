@@ -72,7 +72,9 @@ impl ShaderLibrary {
             "fog" => {
                 let d = Fog::default();
                 let mut distance = p.float("distance", d.distance);
-                if !(distance > 0.0 && distance.is_finite()) {
+                // Infinity is a fog that never thickens; zero, negatives and NaN have no
+                // meaning in 1 − exp(−length(I)/distance).
+                if distance.is_nan() || distance <= 0.0 {
                     p.warn(
                         "fog: distance".into(),
                         format!(
@@ -142,7 +144,12 @@ impl ShaderLibrary {
         warn: &mut dyn FnMut(String),
     ) -> Option<f32> {
         let param = attributes.user_attribute("displacementbound", "sphere")?;
-        let radius = param.floats()?.first().copied()?.abs();
+        let radius = param
+            .floats()?
+            .first()
+            .copied()
+            .filter(|r| r.is_finite())?
+            .abs();
         let space = attributes
             .user_attribute("displacementbound", "coordinatesystem")
             .and_then(|p| p.strings())
