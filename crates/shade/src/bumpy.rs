@@ -14,7 +14,10 @@
 //! `float texture` reads the map's first channel ([`float_texture`]). `calculatenormal` is
 //! computed as the [`crate::displacement`] module describes, with `dD/du = amplitude ·
 //! (∂T/∂s · ds/du + ∂T/∂t · dt/du)` (and likewise for v) from [`texture_gradient`]; both
-//! are batch lookups. With no texture, or
+//! are batch lookups. They are bilinear on the map's finest level, not filtered over the
+//! point's footprint as surface colour lookups are: a displacement that depended on the
+//! shading spacing would move the shared edge of two pieces shaded at different rates to
+//! two places, and crack the surface. With no texture, or
 //! one that cannot be loaded (warned about once by the library), nothing moves and `N`
 //! is passed through.
 

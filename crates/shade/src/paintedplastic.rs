@@ -14,6 +14,11 @@
 //! `Ct = 1` for that case), so the shader is plastic. A named texture that cannot be
 //! loaded warns once and reads as black, as issue 4 asks of missing textures: only the
 //! highlight is left.
+//!
+//! The lookup is filtered over each point's footprint as texture_mapper's is: centred on
+//! `(s, t)` with axes `(du, 0)` and `(0, dv)` — exact for the default `s = u`, `t = v`,
+//! a first approximation otherwise (the batch carries no `∂(s,t)/∂(u,v)`); bilinear on the
+//! finest level where `du` and `dv` are 0.
 
 use std::sync::Arc;
 
@@ -22,7 +27,7 @@ use crate::light::LightShader;
 use crate::params::Params;
 use crate::standard::{Plastic, roughness};
 use crate::surface::{SurfaceShader, checked_len, mut3, zeros3};
-use crate::texture::Texture;
+use crate::texture::{Footprint, LookupOptions, Texture};
 
 /// `paintedplastic`: plastic with `Cs · texture(texturename, s, t)` as the surface colour.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,7 +73,16 @@ impl SurfaceShader for PaintedPlastic {
             return;
         };
         let mut tint = zeros3(n);
-        texture.lookup_batch(input.s, input.t, mut3(&mut tint));
+        let zeros = vec![0.0; n];
+        let footprint = Footprint {
+            s: input.s,
+            t: input.t,
+            dsdx: input.du,
+            dtdx: &zeros,
+            dsdy: &zeros,
+            dtdy: input.dv,
+        };
+        texture.lookup_rgb(&footprint, &LookupOptions::default(), mut3(&mut tint));
         self.plastic.shade_tinted(input, lights, Some(&tint), out);
     }
 }

@@ -235,6 +235,14 @@ fn paintedplastic_multiplies_cs_by_the_texture_at_s_t() {
     // Ci = Cs · T · (Kd · 1) + Ks · 1 = 0.8 · T · 0.5 + 0.5.
     assert!(close(out.ci_at(0), [0.9, 0.7, 0.5]), "{:?}", out.ci_at(0));
     assert!(close(out.ci_at(1), [0.5, 0.5, 0.9]), "{:?}", out.ci_at(1));
+    // A footprint as wide as the map averages it: (0.5, 0.25, 0.5) → 0.8 · T · 0.5 + 0.5.
+    let mut wide = b.clone();
+    wide.du = vec![1.0; 2];
+    wide.dv = vec![1.0; 2];
+    let out = run(&painted, &wide, &l);
+    for k in 0..2 {
+        assert!(close(out.ci_at(k), [0.7, 0.6, 0.7]), "{:?}", out.ci_at(k));
+    }
     // Without a texture it is plastic exactly.
     let bare = PaintedPlastic {
         texture: None,
