@@ -4,9 +4,10 @@
 //!
 //! `cargo run --release -p paps --example profile -- MODE [THREADS] [REPEATS]` with MODE one
 //! of `optimised`, `fourway`, `uniform` (grid of the optimised run's shaded count) or
-//! `uniform-sent` (grid of its sent count), or `fullframe PS` (four-way mode on a square
-//! filling a 1920 × 1080 frame at PixelSamples PS, into a counting sink, printing the peak
-//! resident memory).
+//! `uniform-sent` (grid of its sent count), or `fullframe PS THREADS [MODE]` (a square
+//! filling a 1920 × 1080 frame at PixelSamples PS, in MODE `fourway` (the default) or
+//! `optimised`, into a counting sink, printing CPU against wall time and the peak resident
+//! memory).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -65,7 +66,7 @@ fn peak_mib() -> f64 {
         .map_or(0.0, |kb| kb / 1024.0)
 }
 
-fn fullframe(ps: f64, threads: usize) {
+fn fullframe(ps: f64, threads: usize, mode: SplitMode) {
     let sq = common::Square {
         x0: 0.0,
         y0: 0.0,
@@ -74,21 +75,24 @@ fn fullframe(ps: f64, threads: usize) {
     let o = Options {
         pixel_samples: (ps, ps),
         frame: (1920, 1080),
-        mode: SplitMode::FourWay,
+        mode,
         ..Options::default()
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .expect("thread pool");
-    let t0 = Instant::now();
+    let (c0, t0) = (cpu_seconds(), Instant::now());
     let mut sink = Count::default();
     let st = pool
         .install(|| sample(&sq, &UvShader, &mut sink, &o))
         .expect("sample");
+    let (cpu, wall) = (cpu_seconds() - c0, t0.elapsed().as_secs_f64());
     println!(
-        "fullframe PS {ps}: {:.1} s, sent {} coverage {}, loops {:?}, peak RSS {:.0} MiB",
-        t0.elapsed().as_secs_f64(),
+        "fullframe PS {ps} {mode:?} threads {threads}: wall {wall:.2} s, cpu {cpu:.2} s, \
+         cpu/wall {:.2}, shaded {}, sent {} coverage {}, loops {:?}, peak RSS {:.0} MiB",
+        cpu / wall.max(1e-9),
+        st.shaded,
         sink.0,
         sink.1,
         st.pieces_per_loop,
@@ -102,7 +106,11 @@ fn main() {
     if mode == "fullframe" {
         let ps = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1.0);
         let threads = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(2);
-        return fullframe(ps, threads);
+        let mode = match args.get(4).map(String::as_str) {
+            Some("optimised") => SplitMode::Optimised,
+            _ => SplitMode::FourWay,
+        };
+        return fullframe(ps, threads, mode);
     }
     let threads: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
     let repeats: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);

@@ -614,6 +614,10 @@ impl Dice {
                 }
             }
         }
+        if ru == 2 && rv == 2 && all_finite && !self.one_sided {
+            self.cover_octagons(lat, b, st);
+            return;
+        }
         if ru <= 2 && rv <= 2 && ru * rv > 1 {
             self.cover_shading_cells(lat, b, st);
             return;
@@ -714,6 +718,77 @@ impl Dice {
 }
 
 impl Dice {
+    /// [`Dice::cover_shading_cells`] for the common case, 2 × 2 sampling cells per shading
+    /// cell, every point finite and both faces sent: the same samples, written over
+    /// contiguous slices a shading row at a time. Each cell's nine lattice points are a
+    /// leaf's a … i, so its polygon is the octagon a h b g d i c e.
+    fn cover_octagons(&self, lat: &Geo, b: &mut SentBatch, st: &mut Stats) {
+        let (mu, mv) = self.d.shading();
+        let (w, n) = (self.d.nu as usize + 1, mu as usize);
+        let cv = &mut b.coverage;
+        // Half the cross product of the diagonals: a quad's area (p in boundary order).
+        let quad = |p: [[f32; 2]; 4]| {
+            let (d1, d2) = (
+                [p[2][0] - p[0][0], p[2][1] - p[0][1]],
+                [p[3][0] - p[1][0], p[3][1] - p[1][1]],
+            );
+            0.5 * (d1[0] * d2[1] - d1[1] * d2[0]).abs()
+        };
+        for ll in 0..mv as usize {
+            let r0 = self.lat + 2 * ll * w;
+            let rows = [r0, r0 + w, r0 + 2 * w].map(|r| r..r + w);
+            let [x0, x1, x2] = rows.clone().map(|r| &lat.x[r]);
+            let [y0, y1, y2] = rows.clone().map(|r| &lat.y[r]);
+            let [z0, _, z2] = rows.clone().map(|r| &lat.z[r]);
+            let at = cv.x.len();
+            for v in [&mut cv.x, &mut cv.y, &mut cv.z, &mut cv.area] {
+                v.resize(at + n, 0.0);
+            }
+            cv.front
+                .extend(lat.front[rows[0].clone()].iter().step_by(2).take(n));
+            let (px, py) = (cv.poly_x.len(), cv.poly_y.len());
+            cv.poly_x.resize(px + n * POLY_VERTICES, 0.0);
+            cv.poly_y.resize(py + n * POLY_VERTICES, 0.0);
+            let polys = cv.poly_x[px..]
+                .chunks_exact_mut(POLY_VERTICES)
+                .zip(cv.poly_y[py..].chunks_exact_mut(POLY_VERTICES));
+            let outs = cv.x[at..]
+                .iter_mut()
+                .zip(&mut cv.y[at..])
+                .zip(&mut cv.z[at..])
+                .zip(&mut cv.area[at..]);
+            for (c, ((((ox, oy), oz), oa), (qx, qy))) in outs.zip(polys).enumerate() {
+                let k = 2 * c;
+                let p = |xs: &[f32], ys: &[f32], j: usize| [xs[k + j], ys[k + j]];
+                let (a, h, bb) = (p(x0, y0, 0), p(x0, y0, 1), p(x0, y0, 2));
+                let (e, f, g) = (p(x1, y1, 0), p(x1, y1, 1), p(x1, y1, 2));
+                let (cc, i, d) = (p(x2, y2, 0), p(x2, y2, 1), p(x2, y2, 2));
+                *oa = quad([a, h, f, e])
+                    + quad([h, bb, g, f])
+                    + quad([e, f, i, cc])
+                    + quad([f, g, d, i]);
+                *ox = (a[0] + bb[0] + cc[0] + d[0]) * 0.25;
+                *oy = (a[1] + bb[1] + cc[1] + d[1]) * 0.25;
+                *oz = (z0[k] + z0[k + 2] + z2[k] + z2[k + 2]) * 0.25;
+                for (o, v) in [a, h, bb, g, d, i, cc, e].into_iter().enumerate() {
+                    qx[o] = v[0];
+                    qy[o] = v[1];
+                }
+            }
+            let (mut front_sum, mut back_sum) = (0.0f64, 0.0f64);
+            for (&a, &f) in cv.area[at..].iter().zip(&cv.front[at..]) {
+                if f {
+                    front_sum += f64::from(a);
+                } else {
+                    back_sum += f64::from(a);
+                }
+            }
+            st.coverage_samples += n as u64;
+            st.front_area += front_sum;
+            st.back_area += back_sum;
+        }
+    }
+
     /// Step 6, coverage, one sample per *shading* cell (for `ru, rv ≤ 2`): its polygon is
     /// the cell's boundary through its `2 (ru + rv) ≤ 8` sampling points (a h b g d i c e
     /// for a 2 × 2 cell, as a leaf's octagon), padded with its last vertex; its area the

@@ -278,8 +278,9 @@ fn one_sided_sends_and_shades_only_what_the_front_needs() {
             (rec.coverage() - one.front_area).abs() < 1e-6 * one.front_area,
             "{name}"
         );
+        // (The two runs compute a cell's area on different paths, f32 and f64: rounding.)
         assert!(
-            (one.front_area - two.front_area).abs() < 1e-9 * two.front_area,
+            (one.front_area - two.front_area).abs() < 1e-5 * two.front_area,
             "{name}"
         );
         assert!(
