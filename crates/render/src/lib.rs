@@ -21,6 +21,7 @@
 //! written have the crop window's size.
 
 mod job;
+mod maketexture;
 pub mod output;
 mod pipeline;
 mod renderer;

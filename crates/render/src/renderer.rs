@@ -102,6 +102,18 @@ fn texture_search(options: &Options, location: &Location) -> shade::TextureSearc
     shade::TextureSearch::new(dir, searchpath.as_deref())
 }
 
+/// `Option "limits" "texturememory"`, in kilobytes, when it is set to a positive number
+/// (int or float, as exporters write either).
+fn texture_memory_kb(options: &Options) -> Option<usize> {
+    let p = options.user_option("limits", "texturememory")?;
+    let kb = match (p.ints(), p.floats()) {
+        (Some([k, ..]), _) => f64::from(*k),
+        (_, Some([k, ..])) => f64::from(*k),
+        _ => return None,
+    };
+    (kb.is_finite() && kb > 0.0).then_some(kb as usize)
+}
+
 /// The renderer: give it to `ri::Context::new`.
 #[derive(Debug, Default)]
 pub struct Renderer {
@@ -322,10 +334,11 @@ impl Sink for Renderer {
             return Ok(());
         };
         let cache = world.shaders.get_or_insert_with(|| {
-            ShaderCache::new(shade::ShaderLibrary::new(texture_search(
-                &world.options,
-                &prim.location,
-            )))
+            let library = shade::ShaderLibrary::new(texture_search(&world.options, &prim.location));
+            if let Some(kb) = texture_memory_kb(&world.options) {
+                library.textures().set_memory_limit_kb(kb);
+            }
+            ShaderCache::new(library)
         });
         let mut messages = Vec::new();
         let shaders = cache.get(attrs, &mut |m| messages.push(m));
@@ -347,6 +360,10 @@ impl Sink for Renderer {
         });
         self.absorb(finished);
         Ok(())
+    }
+
+    fn make_texture(&mut self, request: &ri::TextureRequest) -> Result<(), SinkError> {
+        crate::maketexture::make(request).map_err(SinkError)
     }
 
     fn world_end(&mut self) -> Result<(), SinkError> {

@@ -33,4 +33,4 @@ pub use camera::{CameraError, Spaces};
 pub use context::{BasisArg, BlockKind, Context, param};
 pub use dispatch::dispatch;
 pub use options::Options;
-pub use sink::{Event, RecordingSink, Sink, SinkError, TextureKind, TextureRequest};
+pub use sink::{Event, RecordingSink, Sink, SinkError, TextureKind, TextureOrigin, TextureRequest};

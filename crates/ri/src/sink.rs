@@ -9,6 +9,8 @@
 
 use std::sync::Arc;
 
+use rib::Location;
+
 use crate::attributes::Attributes;
 use crate::options::Options;
 use crate::params::ParamList;
@@ -51,6 +53,26 @@ pub struct TextureRequest {
     /// Cube-face environments only.
     pub fov: f32,
     pub params: ParamList,
+    /// Where the request was made, for resolving its file names.
+    pub origin: TextureOrigin,
+}
+
+/// Where a texture-making request came from: its location (whose file's directory
+/// relative names are resolved against) and the `Option "searchpath" "texture"` in force.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextureOrigin {
+    pub location: Location,
+    pub texture_searchpath: Option<String>,
+}
+
+impl Default for TextureOrigin {
+    /// A request made through the C-style API: no file, no search path.
+    fn default() -> Self {
+        TextureOrigin {
+            location: Location::api(),
+            texture_searchpath: None,
+        }
+    }
 }
 
 /// The renderer. Every method but `primitive` has a default that does nothing.

@@ -1,9 +1,10 @@
 //! The command line, declared with clap's derive API.
 //!
-//! One binary, two shapes: `stipple [OPTIONS] FILE...` renders (or, with `--check`, only
-//! parses and validates), and `stipple cat ...` prints normalised RIB. A subcommand for
-//! `cat` rather than a flag keeps its options (`--binary`, `--gzip`, `-o`) out of the
-//! renderer's help. A file literally named `cat` can still be rendered as `./cat`.
+//! One binary, three shapes: `stipple [OPTIONS] FILE...` renders (or, with `--check`, only
+//! parses and validates), `stipple cat ...` prints normalised RIB, and `stipple maketexture
+//! IN OUT` makes a texture file (like txmake / teqser). Subcommands rather than flags keep
+//! their options (`--binary`, `--gzip`, `-o`, `--swrap`...) out of the renderer's help. A
+//! file literally named `cat` can still be rendered as `./cat`.
 
 use std::num::NonZeroUsize;
 use std::path::PathBuf;
@@ -51,6 +52,41 @@ pub struct Cli {
 pub enum Command {
     /// Print RIB files as normalised RIB (like catrib).
     Cat(CatArgs),
+    /// Make a MIP-mapped texture file from a picture (TIFF, PNG, OpenEXR or JPEG), as the
+    /// RIB request MakeTexture does.
+    #[command(name = "maketexture")]
+    MakeTexture(MakeTextureArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct MakeTextureArgs {
+    /// The picture to read.
+    #[arg(value_name = "IN")]
+    pub input: PathBuf,
+
+    /// The texture file to write (atomically).
+    #[arg(value_name = "OUT")]
+    pub output: PathBuf,
+
+    /// Wrap mode in s: periodic, clamp or black.
+    #[arg(long, default_value = "periodic")]
+    pub swrap: String,
+
+    /// Wrap mode in t: periodic, clamp or black.
+    #[arg(long, default_value = "periodic")]
+    pub twrap: String,
+
+    /// MIP filter: box, triangle, catmull-rom, b-spline, gaussian or sinc.
+    #[arg(long, default_value = "gaussian")]
+    pub filter: String,
+
+    /// Filter width in s, in pixels.
+    #[arg(long, default_value_t = 2.0)]
+    pub swidth: f32,
+
+    /// Filter width in t, in pixels.
+    #[arg(long, default_value_t = 2.0)]
+    pub twidth: f32,
 }
 
 #[derive(Debug, Args)]
@@ -91,7 +127,23 @@ mod tests {
                 assert!(cat.binary && !cat.gzip);
                 assert_eq!(cat.files, [PathBuf::from("a.rib"), PathBuf::from("-")]);
             }
-            None => panic!("cat not recognised"),
+            _ => panic!("cat not recognised"),
+        }
+        let cli = Cli::try_parse_from([
+            "stipple",
+            "maketexture",
+            "a.png",
+            "b.tex",
+            "--swrap",
+            "clamp",
+        ])
+        .unwrap();
+        match cli.command {
+            Some(Command::MakeTexture(m)) => {
+                assert_eq!((m.swrap.as_str(), m.twrap.as_str()), ("clamp", "periodic"));
+                assert_eq!(m.output, PathBuf::from("b.tex"));
+            }
+            _ => panic!("maketexture not recognised"),
         }
         let cli = Cli::try_parse_from(["stipple", "--threads", "4", "-q", "x.rib"]).unwrap();
         assert!(cli.command.is_none() && cli.quiet);

@@ -1,12 +1,14 @@
 //! `stipple`: the command-line program.
 //!
 //! `stipple [OPTIONS] FILE...` renders a scene, `stipple --check FILE...` only parses and
-//! validates it, `stipple cat FILE...` prints it as normalised RIB. Exit status: 0 when
+//! validates it, `stipple cat FILE...` prints it as normalised RIB, `stipple maketexture
+//! IN OUT` makes a texture file. Exit status: 0 when
 //! clean, 1 when the scene had errors (or could not be read or written), 2 for bad usage
 //! (clap's own usage errors exit with 2).
 
 mod cat;
 mod cli;
+mod maketexture;
 mod output;
 mod report;
 mod scene;
@@ -25,6 +27,7 @@ fn main() -> ExitCode {
             let mut report = Report::new(false, false);
             cat::run(args, &mut report)
         }
+        Some(Command::MakeTexture(args)) => maketexture::run(args),
         None => {
             let mut report = Report::new(cli.quiet, cli.progress);
             let status = scene::run(&cli, &mut report);

@@ -14,7 +14,7 @@ use crate::attributes::Handle;
 use crate::counts::{self, Steps};
 use crate::params::Undeclared;
 use crate::primitive::{CurveKind, Geometry, PatchKind, Primitive, SubdivTag, Wrap};
-use crate::sink::{Sink, TextureKind, TextureRequest};
+use crate::sink::{Sink, TextureKind, TextureOrigin, TextureRequest};
 
 fn indices(v: &[i32], what: &str) -> Result<Vec<usize>, String> {
     v.iter()
@@ -511,7 +511,15 @@ impl<S: Sink> Context<S> {
             return;
         }
         let params = self.typed_single(params, None);
-        let req = build(params);
+        let mut req = build(params);
+        req.origin = TextureOrigin {
+            location: self.loc.clone(),
+            texture_searchpath: self
+                .options
+                .user_option("searchpath", "texture")
+                .and_then(|p| p.strings())
+                .and_then(|v| v.first().cloned()),
+        };
         if let Err(e) = self.sink.make_texture(&req) {
             self.error(e.to_string());
         }
@@ -592,6 +600,7 @@ impl<S: Sink> Context<S> {
             twidth,
             fov: 0.0,
             params,
+            origin: Default::default(),
         });
     }
 
@@ -616,6 +625,7 @@ impl<S: Sink> Context<S> {
                 twidth,
                 fov: 0.0,
                 params,
+                origin: Default::default(),
             }
         });
     }
@@ -644,6 +654,7 @@ impl<S: Sink> Context<S> {
                 twidth,
                 fov,
                 params,
+                origin: Default::default(),
             }
         });
     }
@@ -660,6 +671,7 @@ impl<S: Sink> Context<S> {
             twidth: 1.0,
             fov: 0.0,
             params,
+            origin: Default::default(),
         });
     }
 }
