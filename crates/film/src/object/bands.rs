@@ -8,7 +8,7 @@
 //! 1. **Bin.** The send's items (points, or coverage samples cut into pieces along the
 //!    grid) are split into fixed-size chunks in send order; each chunk, in parallel, lists
 //!    its items per band of rows they reach (an item reaching two bands is listed in both),
-//!    in item order.
+//!    in item order: a point with its footprint, a coverage sample as its pieces.
 //! 2. **Splat.** Each band, in parallel, visits the chunks in order and adds each listed
 //!    item to its own rows only ([`super::splat`]).
 //!
@@ -29,8 +29,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 
 use super::splat::{
-    Band, Class, CovPiece, Factors, Geometry, classify, clip_sample, piece_rows, splat_piece,
-    splat_point,
+    Band, Class, CovPiece, Factors, Geometry, Reach, classify, clip_sample, piece_rows,
+    splat_piece, splat_point,
 };
 use super::{ACC, CoverageBatch, ObjectImage, PointBatch, SendStats, Sides, TAL};
 use crate::clip::GridClipper;
@@ -248,7 +248,7 @@ impl ObjectImage {
             base += len;
         }
         // 1. Bin.
-        let binned: Vec<(Bins<u32>, SendStats)> = chunks
+        let binned: Vec<(Bins<(u32, Reach)>, SendStats)> = chunks
             .par_iter()
             .map(|&(bi, s, e, _)| {
                 let batch = &batches[bi];
@@ -266,7 +266,7 @@ impl ObjectImage {
                             let (lo, hi) = reach.rows();
                             if lo < hi {
                                 stats.tallied += u64::from(reach.owns());
-                                bins.push((k - s) as u32, band_of(lo), band_of(hi - 1));
+                                bins.push(((k - s) as u32, reach), band_of(lo), band_of(hi - 1));
                             }
                         }
                     }
@@ -288,14 +288,12 @@ impl ObjectImage {
                 let mut scratch = Factors::default();
                 for (&(bi, s, _, base), (bins, _)) in chunks.iter().zip(&binned) {
                     let batch = &batches[bi];
-                    for &k in bins.band(b) {
-                        let k = s + k as usize;
-                        if let Class::Point { reach, .. } = classify(&g, radius, batch, k) {
-                            let (_, any) =
-                                splat_point(&g, &filter, &mut band, &mut scratch, batch, k, &reach);
-                            if any {
-                                splatted[base + k].store(true, Ordering::Relaxed);
-                            }
+                    for (k, reach) in bins.band(b) {
+                        let k = s + *k as usize;
+                        let (_, any) =
+                            splat_point(&g, &filter, &mut band, &mut scratch, batch, k, reach);
+                        if any {
+                            splatted[base + k].store(true, Ordering::Relaxed);
                         }
                     }
                 }

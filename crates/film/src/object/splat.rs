@@ -40,7 +40,7 @@ pub(super) struct Band<'a> {
 /// image; the footprint `i0..i1 × j0..j1` may be empty).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Reach {
-    side: usize,
+    side: u32,
     /// The point's own pixel, if it is in the frame and in the image (it is tallied there).
     own: Option<(i32, i32)>,
     i0: i32,
@@ -140,7 +140,7 @@ pub(super) fn splat_point(
     k: usize,
     reach: &Reach,
 ) -> (bool, bool) {
-    let (rect, ns, rw, side) = (g.rect, g.ns, g.rw, reach.side);
+    let (rect, ns, rw, side) = (g.rect, g.ns, g.rw, reach.side as usize);
     let (x, y, z) = (batch.x[k], batch.y[k], batch.z[k]);
     let c = [batch.color[0][k], batch.color[1][k], batch.color[2][k]];
     let o = [
