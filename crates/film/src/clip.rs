@@ -56,41 +56,15 @@ pub(crate) fn signed_area(xs: &[f32], ys: &[f32]) -> f64 {
     0.5 * s
 }
 
-/// A polygon in a reusable buffer: vertices `v[..n]`, written by index so that the splits
-/// can keep or drop each vertex without a branch (see [`split`]).
-#[derive(Debug, Clone, Default)]
-struct Poly {
-    v: Vec<[f64; 2]>,
-    n: usize,
-}
-
-impl Poly {
-    fn as_slice(&self) -> &[[f64; 2]] {
-        self.v.get(..self.n).unwrap_or(&[])
-    }
-
-    fn clear(&mut self) {
-        self.n = 0;
-    }
-
-    /// At least `m` slots to write vertices into (their old contents are garbage).
-    fn room(&mut self, m: usize) -> &mut [[f64; 2]] {
-        if self.v.len() < m {
-            self.v.resize(m, [0.0; 2]);
-        }
-        &mut self.v[..m]
-    }
-}
-
 /// Reusable buffers for [`GridClipper::clip`] (no allocation once warm).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct GridClipper {
-    rest: Poly,
-    rest_next: Poly,
-    strip: Poly,
-    row: Poly,
-    row_next: Poly,
-    cell: Poly,
+    rest: Vec<[f64; 2]>,
+    rest_next: Vec<[f64; 2]>,
+    strip: Vec<[f64; 2]>,
+    row: Vec<[f64; 2]>,
+    row_next: Vec<[f64; 2]>,
+    cell: Vec<[f64; 2]>,
 }
 
 impl GridClipper {
@@ -112,14 +86,17 @@ impl GridClipper {
             return;
         }
         let s = f64::from(scale);
-        for (v, (&x, &y)) in self.rest.room(n).iter_mut().zip(xs.iter().zip(ys)) {
-            *v = [f64::from(x) * s, f64::from(y) * s];
-        }
-        self.rest.n = n;
+        self.rest.clear();
+        self.rest.extend(
+            xs.iter()
+                .zip(ys)
+                .take(n)
+                .map(|(&x, &y)| [f64::from(x) * s, f64::from(y) * s]),
+        );
         // Cells of the polygon's bounding box, within `cells`.
         let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut ymin, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY);
-        for v in self.rest.as_slice() {
+        for v in &self.rest {
             xmin = xmin.min(v[0]);
             xmax = xmax.max(v[0]);
             ymin = ymin.min(v[1]);
@@ -136,7 +113,7 @@ impl GridClipper {
         // Local coordinates: cell (i0 + c, j0 + r) is [c, c+1] × [r, r+1] (exact: the
         // origin is an integer and the scale a small integer).
         let (ox, oy) = (i0 as f64, j0 as f64);
-        for v in &mut self.rest.v[..n] {
+        for v in &mut self.rest {
             v[0] -= ox;
             v[1] -= oy;
         }
@@ -159,7 +136,7 @@ impl GridClipper {
                 (true, false)
             } else {
                 split(
-                    self.rest.as_slice(),
+                    &self.rest,
                     1,
                     (r + 1) as f64,
                     &mut self.strip,
@@ -197,7 +174,7 @@ impl GridClipper {
                 (true, false)
             } else {
                 split(
-                    self.row.as_slice(),
+                    &self.row,
                     0,
                     (c + 1) as f64,
                     &mut self.cell,
@@ -205,8 +182,7 @@ impl GridClipper {
                 )
             };
             std::mem::swap(&mut self.row, &mut self.row_next);
-            if cell_has && let Some(p) = piece(self.cell.as_slice(), c as f64 + 0.5, r as f64 + 0.5)
-            {
+            if cell_has && let Some(p) = piece(&self.cell, c as f64 + 0.5, r as f64 + 0.5) {
                 f(Piece {
                     i: (i0 + c) as i32,
                     j: j as i32,
@@ -230,56 +206,34 @@ struct Cut {
 /// Splits the closed polygon `src` by the line `coord[axis] = c` into the part on the low
 /// side (`lo`) and on the high side (`hi`), both closed polygons; returns whether each side
 /// has a vertex strictly off the line (otherwise that side has no area).
-///
-/// Each vertex and each crossing is written to both outputs and kept or not by advancing
-/// the output's count: the signs are data, and branching on them mispredicted often enough
-/// to be most of the clipping time. Each side gets at most two vertices per source vertex.
-fn split(src: &[[f64; 2]], axis: usize, c: f64, lo: &mut Poly, hi: &mut Poly) -> (bool, bool) {
-    let m = 2 * src.len();
-    let (lv, hv) = (lo.room(m), hi.room(m));
-    let (mut nl, mut nh) = (0, 0);
+fn split(
+    src: &[[f64; 2]],
+    axis: usize,
+    c: f64,
+    lo: &mut Vec<[f64; 2]>,
+    hi: &mut Vec<[f64; 2]>,
+) -> (bool, bool) {
+    lo.clear();
+    hi.clear();
     let (mut any_lo, mut any_hi) = (false, false);
     for (k, &p) in src.iter().enumerate() {
         let q = next(src, k);
         let (dp, dq) = (p[axis] - c, q[axis] - c);
-        lv[nl] = p;
-        nl += usize::from(dp <= 0.0);
-        hv[nh] = p;
-        nh += usize::from(dp >= 0.0);
+        if dp <= 0.0 {
+            lo.push(p);
+        }
+        if dp >= 0.0 {
+            hi.push(p);
+        }
         any_lo |= dp < 0.0;
         any_hi |= dp > 0.0;
-        let cross = ((dp < 0.0) & (dq > 0.0)) | ((dp > 0.0) & (dq < 0.0));
-        // Garbage (possibly NaN) when the edge does not cross; then it is not kept.
-        let x = crossing(p, q, dp, dq, axis, c);
-        lv[nl] = x;
-        nl += usize::from(cross);
-        hv[nh] = x;
-        nh += usize::from(cross);
+        if (dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0) {
+            let x = crossing(p, q, dp, dq, axis, c);
+            lo.push(x);
+            hi.push(x);
+        }
     }
-    (lo.n, hi.n) = (nl, nh);
     (any_lo, any_hi)
-}
-
-/// Replaces `poly` by its part on the high side of `coord[axis] = c`; whether that part
-/// has any area. `tmp` is scratch.
-fn keep_high(poly: &mut Poly, tmp: &mut Poly, axis: usize, c: f64) -> bool {
-    let src = poly.as_slice();
-    let tv = tmp.room(2 * src.len());
-    let mut nt = 0;
-    let mut any = false;
-    for (k, &p) in src.iter().enumerate() {
-        let q = next(src, k);
-        let (dp, dq) = (p[axis] - c, q[axis] - c);
-        tv[nt] = p;
-        nt += usize::from(dp >= 0.0);
-        any |= dp > 0.0;
-        let cross = ((dp < 0.0) & (dq > 0.0)) | ((dp > 0.0) & (dq < 0.0));
-        tv[nt] = crossing(p, q, dp, dq, axis, c);
-        nt += usize::from(cross);
-    }
-    tmp.n = nt;
-    std::mem::swap(poly, tmp);
-    any
 }
 
 /// The vertex after `k` in the closed polygon `poly` (`k` in range). Not `(k + 1) % n`:
@@ -290,6 +244,26 @@ fn next(poly: &[[f64; 2]], k: usize) -> [f64; 2] {
         Some(&q) => q,
         None => poly[0],
     }
+}
+
+/// Replaces `poly` by its part on the high side of `coord[axis] = c`; whether that part
+/// has any area. `tmp` is scratch.
+fn keep_high(poly: &mut Vec<[f64; 2]>, tmp: &mut Vec<[f64; 2]>, axis: usize, c: f64) -> bool {
+    tmp.clear();
+    let mut any = false;
+    for (k, &p) in poly.iter().enumerate() {
+        let q = next(poly, k);
+        let (dp, dq) = (p[axis] - c, q[axis] - c);
+        if dp >= 0.0 {
+            tmp.push(p);
+        }
+        any |= dp > 0.0;
+        if (dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0) {
+            tmp.push(crossing(p, q, dp, dq, axis, c));
+        }
+    }
+    std::mem::swap(poly, tmp);
+    any
 }
 
 /// Where the edge `p → q` (at signed distances `dp`, `dq` of opposite signs from the line
