@@ -183,12 +183,18 @@ impl CellWeights {
     #[inline]
     pub(crate) fn pixels(&self, i: i32, x: bool) -> (i32, i32) {
         let span = if x { self.x } else { self.y };
-        // e0 <= s·p − i <= e1.
-        (
-            (i + span.e0).div_euclid(self.scale)
-                + i32::from((i + span.e0).rem_euclid(self.scale) != 0),
-            (i + span.e1).div_euclid(self.scale),
-        )
+        // e0 <= s·p − i <= e1: p from ⌈(i + e0) / s⌉ to ⌊(i + e1) / s⌋. The scale is 1 or 2
+        // (see `PixelFilter::new`); a division by a run-time divisor was a visible part of
+        // each coverage piece's cost.
+        let (a, b) = (i + span.e0, i + span.e1);
+        match self.scale {
+            1 => (a, b),
+            2 => ((a >> 1) + (a & 1), b >> 1),
+            s => (
+                a.div_euclid(s) + i32::from(a.rem_euclid(s) != 0),
+                b.div_euclid(s),
+            ),
+        }
     }
 
     /// `(W, Dx, Dy)` for cell `(i, j)` seen from pixel `(p, q)`; 0 when it does not see it.
@@ -298,6 +304,25 @@ mod tests {
             for p in -6..6 {
                 let seen = c.at(p, 0, i, 0)[0] != 0.0;
                 assert_eq!(seen, (p0..=p1).contains(&p), "cell {i} pixel {p}");
+            }
+        }
+    }
+
+    #[test]
+    fn pixels_on_half_cells_agree_with_the_division() {
+        let g = |t: f64| (1.0 - t.abs() / 2.0).max(0.0);
+        for scale in [1, 2, 3] {
+            let c = CellWeights::separable(g, 2.0, g, 1.5, scale);
+            for i in -40..40 {
+                for (x, span) in [(true, c.x), (false, c.y)] {
+                    let (a, b) = (i + span.e0, i + span.e1);
+                    let s = f64::from(scale);
+                    let want = (
+                        (f64::from(a) / s).ceil() as i32,
+                        (f64::from(b) / s).floor() as i32,
+                    );
+                    assert_eq!(c.pixels(i, x), want, "scale {scale} cell {i}");
+                }
             }
         }
     }
