@@ -24,12 +24,21 @@
 //! feeds the *previous* block's batches to the sink, so the only serial work proportional
 //! to the points is the sink's own, and it runs concurrently with the sampling.
 //!
+//! ## Why batches and pieces are recycled
+//! A block's batches hold megabytes of points, its children as many pieces. Allocated
+//! afresh per chunk and freed once fed or walked, they cost a page fault per 4 KiB
+//! touched, and page faults of one process's threads contend in the kernel: a full-frame
+//! primitive spent a third of its CPU time in the kernel, more with two threads than one.
+//! So fed batches and walked levels' pieces are cleared and handed back ([`Spares`]) for
+//! later chunks to fill; which buffer a chunk gets changes no result.
+//!
 //! ## Determinism
 //! Blocks and the chunks inside them are cut by piece counts alone, never by thread count,
 //! and results are gathered in chunk order: the batches, their order and every
 //! floating-point sum are the same for any number of threads.
 
 use std::ops::Range;
+use std::sync::Mutex;
 
 use rayon::prelude::*;
 
@@ -64,6 +73,58 @@ pub(crate) struct ChunkOut {
     pub stats: Stats,
 }
 
+/// Emptied batches and piece stores kept for reuse (see the module docs), at most
+/// [`Spares::KEEP`] of each.
+#[derive(Debug, Default)]
+pub(crate) struct Spares {
+    batches: Mutex<Vec<SentBatch>>,
+    cells: Mutex<Vec<Cells>>,
+}
+
+/// Pops a spare, or makes a new one (also when the lock is poisoned).
+fn pop<T: Default>(m: &Mutex<Vec<T>>) -> T {
+    m.lock().ok().and_then(|mut v| v.pop()).unwrap_or_default()
+}
+
+/// Keeps `items` (already emptied) up to [`Spares::KEEP`]; `items` is left empty.
+fn keep<T>(m: &Mutex<Vec<T>>, items: &mut Vec<T>) {
+    if let Ok(mut v) = m.lock() {
+        items.truncate(Spares::KEEP.saturating_sub(v.len()));
+        v.append(items);
+    }
+    items.clear();
+}
+
+impl Spares {
+    /// More than two blocks' chunks (or one level's segments per stacked level) are rarely
+    /// held at once; extras are dropped.
+    const KEEP: usize = 256;
+
+    /// An empty batch, with the allocations of one fed earlier when there is one.
+    pub fn take(&self) -> SentBatch {
+        pop(&self.batches)
+    }
+
+    /// An empty piece store with room for `n` pieces, reusing a walked one when there is.
+    pub fn take_cells(&self, n: usize) -> Cells {
+        let mut c: Cells = pop(&self.cells);
+        c.reserve(n);
+        c
+    }
+
+    /// Empties the batches and keeps them; `batches` is left empty.
+    fn give(&self, batches: &mut Vec<SentBatch>) {
+        batches.iter_mut().for_each(SentBatch::clear);
+        keep(&self.batches, batches);
+    }
+
+    /// Empties the piece stores and keeps them; `cells` is left empty.
+    fn give_cells(&self, cells: &mut Vec<Cells>) {
+        cells.iter_mut().for_each(Cells::clear);
+        keep(&self.cells, cells);
+    }
+}
+
 /// Runs `f` over the chunks in parallel, results in chunk order.
 pub(crate) fn par_map<T: Send>(
     chunks: &[Vec<Span<'_>>],
@@ -84,14 +145,16 @@ pub(crate) fn overlap<T: Send>(compute: impl FnOnce() -> T + Send, feed: impl Fn
     out.unwrap_or_else(|| unreachable!("rayon scope joined its task"))
 }
 
-/// Feeds the batches to the sink, in order, in one call, and drops them; empty batches
-/// are left out.
-pub(crate) fn feed(sink: &mut impl PointSink, batches: &mut Vec<SentBatch>) {
-    batches.retain(|b| !(b.points.is_empty() && b.coverage.is_empty()));
-    if !batches.is_empty() {
-        sink.receive_all(batches);
+/// Feeds the batches to the sink, in order, in one call, and gives them to `spares`;
+/// empty batches are left out of the call.
+pub(crate) fn feed(sink: &mut impl PointSink, batches: &mut Vec<SentBatch>, spares: &Spares) {
+    let (mut full, mut empty): (Vec<SentBatch>, Vec<SentBatch>) =
+        batches.drain(..).partition(|b| !b.is_empty());
+    if !full.is_empty() {
+        sink.receive_all(&full);
     }
-    batches.clear();
+    spares.give(&mut full);
+    spares.give(&mut empty);
 }
 
 /// One level of the walk: the children of one block, taken `window` at a time.
@@ -142,10 +205,9 @@ pub(crate) struct Sizes {
     pub chunk: usize,
 }
 
-/// Walks the pieces from `root` (level 0) to the end, calling `step(level, chunks, last)`
+/// Walks the pieces from `root` (level 0) to the end, calling `step(level, chunks, spares)`
 /// once per block: it must process the block's chunks (in parallel) and return one output
-/// per chunk, in order. `last` is the position in the level of the block's last piece
-/// (its index in `Cells`), for steps that keep per-level state.
+/// per chunk, in order, taking their batches from `spares`.
 pub(crate) fn walk<F>(
     root: Cells,
     sizes: Sizes,
@@ -153,8 +215,9 @@ pub(crate) fn walk<F>(
     stats: &mut Stats,
     mut step: F,
 ) where
-    F: FnMut(usize, &[Vec<Span<'_>>]) -> Vec<ChunkOut> + Send,
+    F: FnMut(usize, &[Vec<Span<'_>>], &Spares) -> Vec<ChunkOut> + Send,
 {
+    let spares = Spares::default();
     let window = sizes.window.max(1);
     let chunk = sizes.chunk.max(1);
     let mut table: Vec<usize> = Vec::new();
@@ -167,7 +230,9 @@ pub(crate) fn walk<F>(
     while let Some(top) = stack.last_mut() {
         let (runs, n) = next_block(top, window, chunk);
         if n == 0 {
-            stack.pop();
+            if let Some(mut done) = stack.pop() {
+                spares.give_cells(&mut done.segs);
+            }
             continue;
         }
         let level = top.level;
@@ -188,7 +253,11 @@ pub(crate) fn walk<F>(
             })
             .collect();
         let step = &mut step;
-        let outs = overlap(|| step(level, &chunks), || feed(sink, &mut pending));
+        let spares = &spares;
+        let outs = overlap(
+            || step(level, &chunks, spares),
+            || feed(sink, &mut pending, spares),
+        );
         drop(chunks);
         let mut segs = Vec::new();
         for o in outs {
@@ -206,7 +275,7 @@ pub(crate) fn walk<F>(
             });
         }
     }
-    feed(sink, &mut pending);
+    feed(sink, &mut pending, &spares);
     table.push(0);
     stats.pieces_per_loop = table;
 }

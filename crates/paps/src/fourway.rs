@@ -43,13 +43,13 @@
 //! Each leaf sends one coverage sample: the projected area of its four sub-quads through
 //! its nine points, at its centre f, with f's facing (see the crate docs).
 
-use crate::drive::{ChunkOut, Sizes, Span, chunk_len, morton, pieces, unmorton, walk};
+use crate::drive::{ChunkOut, Sizes, Span, Spares, chunk_len, morton, pieces, unmorton, walk};
 use crate::error::PapsError;
 use crate::interface::{PixelSpaceSurface, PointShader, PointSink, SentBatch};
 use crate::measure::{self, A, B, C, D, E, F, G, H, I};
 use crate::options::{Options, Spacings};
 use crate::root::{ROOT_UV, root};
-use crate::soa::{Cells, Geo, Point, push_sent, reserve_coverage, reserve_points};
+use crate::soa::{Geo, Point, push_sent, reserve_coverage, reserve_points};
 use crate::stats::Stats;
 
 use rayon::prelude::*;
@@ -148,7 +148,12 @@ fn pass1(
     Pass1 { fate, mids, split }
 }
 
-fn pass3(chunk: &[Span<'_>], p1: &Pass1, splitting: &[u64], shader: &impl PointShader) -> ChunkOut {
+fn pass3(
+    (chunk, spares): (&[Span<'_>], &Spares),
+    p1: &Pass1,
+    splitting: &[u64],
+    shader: &impl PointShader,
+) -> ChunkOut {
     let mut stats = Stats::default();
     // Step 5, shaded half: every midpoint of a piece that fails the shading rate, one batch.
     let n_shade = p1
@@ -183,10 +188,10 @@ fn pass3(chunk: &[Span<'_>], p1: &Pass1, splitting: &[u64], shader: &impl PointS
         .iter()
         .filter(|f| matches!(f, Fate::Leaf | Fate::Forced))
         .count();
-    let mut batch = SentBatch::default();
+    let mut batch = spares.take();
     reserve_points(&mut batch.points, 5 * n_split);
     reserve_coverage(&mut batch.coverage, n_leaf);
-    let mut children = Cells::with_capacity(4 * n_split);
+    let mut children = spares.take_cells(4 * n_split);
     let (mut m, mut s) = (0, 0);
     for (n, (cells, k)) in pieces(chunk).enumerate() {
         let fate = p1.fate[n];
@@ -315,7 +320,7 @@ pub(crate) fn run(
         chunk: CHUNK,
     };
     let mut sets: Vec<SplitSet> = Vec::new();
-    walk(cells, sizes, sink, &mut stats, |level, chunks| {
+    walk(cells, sizes, sink, &mut stats, |level, chunks, spares| {
         let p1: Vec<Pass1> = chunks
             .par_iter()
             .map(|c| pass1(c, surface, opts, sp))
@@ -331,7 +336,7 @@ pub(crate) fn run(
         let out = chunks
             .par_iter()
             .zip(&p1)
-            .map(|(c, p)| pass3(c, p, codes, shader))
+            .map(|(c, p)| pass3((c, spares), p, codes, shader))
             .collect();
         if let Some(s) = chunks.last().and_then(|c| c.last()) {
             let k = s.range.end - 1;

@@ -173,6 +173,21 @@ impl SentPoints {
         self.u.is_empty()
     }
 
+    /// Removes every point, keeping the allocations (for reuse).
+    pub fn clear(&mut self) {
+        for v in [&mut self.u, &mut self.v] {
+            v.clear();
+        }
+        for v in [&mut self.x, &mut self.y, &mut self.z] {
+            v.clear();
+        }
+        for c in 0..3 {
+            self.colour[c].clear();
+            self.opacity[c].clear();
+        }
+        self.front.clear();
+    }
+
     /// Appends every point of `other`, keeping order.
     pub fn append(&mut self, other: &mut SentPoints) {
         self.u.append(&mut other.u);
@@ -236,6 +251,21 @@ impl SentCoverage {
         self.x.is_empty()
     }
 
+    /// Removes every sample, keeping the allocations (for reuse).
+    pub fn clear(&mut self) {
+        for v in [
+            &mut self.x,
+            &mut self.y,
+            &mut self.z,
+            &mut self.area,
+            &mut self.poly_x,
+            &mut self.poly_y,
+        ] {
+            v.clear();
+        }
+        self.front.clear();
+    }
+
     /// Appends every sample of `other`, keeping order.
     pub fn append(&mut self, other: &mut SentCoverage) {
         self.x.append(&mut other.x);
@@ -284,6 +314,17 @@ pub struct SentBatch {
 }
 
 impl SentBatch {
+    /// Removes every point and sample, keeping the allocations (for reuse).
+    pub fn clear(&mut self) {
+        self.points.clear();
+        self.coverage.clear();
+    }
+
+    /// True when the batch holds neither points nor samples.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty() && self.coverage.is_empty()
+    }
+
     /// Appends `other`, keeping order.
     pub fn append(&mut self, other: &mut SentBatch) {
         self.points.append(&mut other.points);

@@ -37,7 +37,7 @@
 //! once, by construction. A leaf owns its corner a (and b, c, d on the far edges); a dice
 //! owns its lattice less its right column and bottom row (unless on the far edges).
 
-use crate::drive::{ChunkOut, Sizes, Span, chunk_len, par_map, pieces, walk};
+use crate::drive::{ChunkOut, Sizes, Span, Spares, chunk_len, par_map, pieces, walk};
 use crate::error::PapsError;
 use crate::interface::{POLY_VERTICES, PixelSpaceSurface, PointShader, PointSink, SentBatch};
 use crate::lattice::{self, Dims};
@@ -181,7 +181,7 @@ struct Plan<'a> {
 }
 
 fn chunk(
-    c: &[Span<'_>],
+    (c, spares): (&[Span<'_>], &Spares),
     surface: &impl PixelSpaceSurface,
     shader: &impl PointShader,
     opts: &Options,
@@ -361,10 +361,10 @@ fn chunk(
     let shaded = queue.shade(shader);
     st.shaded += queue.len() as u64;
     // Steps 5–7 per piece: colours, sends, coverage, children.
-    let mut b = SentBatch::default();
+    let mut b = spares.take();
     reserve_points(&mut b.points, n_sent);
     reserve_coverage(&mut b.coverage, n_cov);
-    let mut children = Cells::with_capacity(n_children);
+    let mut children = spares.take_cells(n_children);
     let mut scratch = DiceScratch::default();
     for p in &plans {
         let (cells, k) = (p.cells, p.k);
@@ -977,8 +977,8 @@ pub(crate) fn run(
         window: opts.max_pieces.min(4 * WINDOW) / 4,
         chunk: CHUNK,
     };
-    walk(cells, sizes, sink, &mut stats, |_, chunks| {
-        par_map(chunks, |c| chunk(c, surface, shader, opts, sp))
+    walk(cells, sizes, sink, &mut stats, |_, chunks, spares| {
+        par_map(chunks, |c| chunk((c, spares), surface, shader, opts, sp))
     });
     Ok(stats)
 }

@@ -126,25 +126,42 @@ pub(crate) struct Cells {
 }
 
 impl Cells {
-    pub fn with_capacity(n: usize) -> Cells {
-        let pts = || Pts {
-            x: Vec::with_capacity(n),
-            y: Vec::with_capacity(n),
-            z: Vec::with_capacity(n),
-            front: Vec::with_capacity(n),
-            ch: std::array::from_fn(|_| Vec::with_capacity(n)),
-        };
-        Cells {
-            lu: Vec::with_capacity(n),
-            lv: Vec::with_capacity(n),
-            i: Vec::with_capacity(n),
-            j: Vec::with_capacity(n),
-            corner: std::array::from_fn(|_| pts()),
+    pub fn len(&self) -> usize {
+        self.i.len()
+    }
+
+    /// Removes every piece, keeping the allocations (for reuse).
+    pub fn clear(&mut self) {
+        self.lu.clear();
+        self.lv.clear();
+        self.i.clear();
+        self.j.clear();
+        for p in self.corner.iter_mut() {
+            p.x.clear();
+            p.y.clear();
+            p.z.clear();
+            p.front.clear();
+            for c in p.ch.iter_mut() {
+                c.clear();
+            }
         }
     }
 
-    pub fn len(&self) -> usize {
-        self.i.len()
+    /// Reserves room for `n` more pieces.
+    pub fn reserve(&mut self, n: usize) {
+        self.lu.reserve(n);
+        self.lv.reserve(n);
+        self.i.reserve(n);
+        self.j.reserve(n);
+        for p in self.corner.iter_mut() {
+            p.x.reserve(n);
+            p.y.reserve(n);
+            p.z.reserve(n);
+            p.front.reserve(n);
+            for c in p.ch.iter_mut() {
+                c.reserve(n);
+            }
+        }
     }
 
     pub fn push(&mut self, lu: u8, lv: u8, i: u32, j: u32, corners: [&Point; 4]) {
