@@ -342,6 +342,35 @@ mod tests {
         }
     }
 
+    /// A fed batch comes back empty with its allocations; the pool is bounded.
+    #[test]
+    fn spares_come_back_empty_and_are_bounded() {
+        let spares = Spares::default();
+        let mut b = SentBatch::default();
+        b.points.u.extend([0.5; 100]);
+        b.coverage.poly_x.extend([1.0; 64]);
+        let mut fed = vec![b];
+        spares.give(&mut fed);
+        assert!(fed.is_empty());
+        let again = spares.take();
+        assert!(again.is_empty() && again.points.u.is_empty());
+        assert!(again.points.u.capacity() >= 100 && again.coverage.poly_x.capacity() >= 64);
+        // Nothing left: a fresh one.
+        assert_eq!(spares.take().points.u.capacity(), 0);
+        let mut many: Vec<SentBatch> = (0..Spares::KEEP + 10)
+            .map(|_| SentBatch::default())
+            .collect();
+        spares.give(&mut many);
+        assert_eq!(spares.batches.lock().unwrap().len(), Spares::KEEP);
+        let mut cells = vec![Cells::default()];
+        let p = crate::soa::Point::default();
+        cells[0].push(1, 1, 0, 0, [&p; 4]);
+        spares.give_cells(&mut cells);
+        let c = spares.take_cells(3);
+        assert_eq!(c.len(), 0);
+        assert!(c.corner[3].x.capacity() >= 3);
+    }
+
     #[test]
     fn blocks_cover_every_piece_once_in_order() {
         let seg = |n: usize| {

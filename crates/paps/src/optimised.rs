@@ -22,6 +22,22 @@
 //!    their 3D-pixel-space position bilinearly from them (the `lattice` module says why,
 //!    and bounds the error: second order in the shading spacing).
 //!
+//! 3. **Uneven rows.** A dice's lattice is sized by its longest u-line, but each row of its
+//!    shading lattice shades only the points it needs: greedily, the farthest point along
+//!    the row within one shading spacing of the last one shaded, both ends always. The
+//!    points between are coloured linearly along the row before the sampling lattice is
+//!    interpolated. A quadric's rows at a pole or an apex map to one point and shade only
+//!    their ends. (The private `rows` module has the rule; `ShadeIn::du` of such a point is
+//!    the u-distance to the next point shaded on its row.)
+//! 4. **Coverage per shading cell.** Where a shading cell holds at most 2 × 2 sampling
+//!    cells, it sends one coverage sample, its boundary through its sampling points (the
+//!    octagon a h b g d i c e of a leaf for 2 × 2), instead of one quad per sampling cell:
+//!    the same region, a quarter of the samples for the object image to clip and filter.
+//! 5. **Sides 1** ([`Options::one_sided`]): nothing back-facing is sent, and a dice
+//!    shades a back-facing shading point only when its colour reaches a front-facing
+//!    lattice point (through a shading cell holding one, or through its row's unshaded
+//!    points).
+//!
 //! The rate test here is on edges, `≤` the spacing, not on the diagonals: the shading rate
 //! is an *area* per point, and a lattice whose edges are at most √ShadingRate has at most
 //! ShadingRate of area per point, whatever its shear. (The diagonal sums cost the thesis
