@@ -10,13 +10,14 @@ use film::{
     CoverageBatch, FilmError, Layer, ObjectImage, PixelFilter, PixelRect, PointBatch, Sides,
 };
 use geom::{Camera, Quadric};
-use paps::{PointSink, SentBatch, UniformGrid};
+use paps::{Bound3, PixelOut, PixelSpaceSurface, PointSink, SentBatch, UniformGrid, UvRect};
 use ri::Attributes;
 use rib::Location;
 
 use crate::sampler::Sampler;
 use crate::shading::{PrimShader, PrimShaders, Spacing};
 use crate::surface::PixelQuadric;
+use crate::timing::{Part, Timing};
 use crate::vars::PrimVars;
 
 /// What a job needs of the frame.
@@ -29,6 +30,8 @@ pub(crate) struct FrameSetup {
     pub size: (u32, u32),
     pub filter: Arc<PixelFilter>,
     pub pixel_samples: (f64, f64),
+    /// Where the frame's time goes (see [`crate::timing`]).
+    pub timing: Arc<Timing>,
 }
 
 /// One primitive to render.
@@ -56,6 +59,7 @@ pub(crate) struct Done {
 struct ImageSink<'a> {
     image: &'a mut ObjectImage,
     error: Option<FilmError>,
+    timing: &'a Timing,
 }
 
 impl PointSink for ImageSink<'_> {
@@ -94,13 +98,33 @@ impl PointSink for ImageSink<'_> {
                 }
             })
             .collect();
-        let r = self
-            .image
-            .send_all(&points)
-            .and_then(|_| self.image.send_coverage_all(&coverage));
+        let image = &mut *self.image;
+        let r = self.timing.time(Part::Filtering, || {
+            image
+                .send_all(&points)
+                .and_then(|_| image.send_coverage_all(&coverage))
+        });
         if let Err(e) = r {
             self.error.get_or_insert(e);
         }
+    }
+}
+
+/// The surface as the sampler sees it, its mapping and bounding timed as
+/// [`Part::Mapping`].
+struct TimedSurface<'a, S> {
+    inner: &'a S,
+    timing: &'a Timing,
+}
+
+impl<S: PixelSpaceSurface> PixelSpaceSurface for TimedSurface<'_, S> {
+    fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
+        self.timing
+            .time(Part::Mapping, || self.inner.map(u, v, out));
+    }
+
+    fn bound(&self, rect: UvRect) -> Bound3 {
+        self.timing.time(Part::Mapping, || self.inner.bound(rect))
     }
 }
 
@@ -176,27 +200,33 @@ impl Job {
             shaders: &self.shaders,
             spacing,
             orthographic: matches!(frame.camera.projection(), geom::Projection::Orthographic),
+            timing: &frame.timing,
         };
         let mut sink = ImageSink {
             image: &mut image,
             error: None,
+            timing: &frame.timing,
+        };
+        let timed = TimedSurface {
+            inner: &surface,
+            timing: &frame.timing,
         };
         let stats = match self.sampler {
             Sampler::Uniform { points } => paps::sample_uniform(
-                &surface,
+                &timed,
                 &shader,
                 &mut sink,
                 UniformGrid::with_count(points),
                 &opts,
             ),
-            _ => paps::sample(&surface, &shader, &mut sink, &opts),
+            _ => paps::sample(&timed, &shader, &mut sink, &opts),
         }
         .map_err(|e| e.to_string())?;
         if let Some(e) = sink.error {
             return Err(e.to_string());
         }
         Ok(Done {
-            layer: image.finalize(),
+            layer: frame.timing.time(Part::Filtering, || image.finalize()),
             stats,
         })
     }

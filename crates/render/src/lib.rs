@@ -29,8 +29,10 @@ pub mod sampler;
 pub mod shading;
 pub mod stats;
 pub mod surface;
+mod timing;
 pub mod vars;
 
 pub use renderer::{Notice, RenderConfig, Renderer};
 pub use sampler::Sampler;
 pub use stats::{PrimStats, format_table};
+pub use timing::TimeShares;

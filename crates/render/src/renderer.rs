@@ -28,6 +28,7 @@ use crate::sampler::Sampler;
 use crate::shading::ShaderCache;
 use crate::stats::PrimStats;
 use crate::surface::quadric_of;
+use crate::timing::{Clock, Part, TimeShares, Timing};
 use crate::vars::PrimVars;
 
 /// How the renderer schedules its work.
@@ -75,6 +76,8 @@ struct World {
     hider: Hider,
     scene: SceneImage,
     jobs: Pipeline<Job, Finished>,
+    timing: Arc<Timing>,
+    clock: Clock,
     next_index: usize,
     /// The render's shaders and textures, made at the world's first primitive (whose file
     /// names the directory textures are looked for in first).
@@ -125,6 +128,7 @@ pub struct Renderer {
     written: Vec<PathBuf>,
     rendered: usize,
     last_image: Option<FloatImage>,
+    last_time: Option<TimeShares>,
 }
 
 impl Renderer {
@@ -144,6 +148,11 @@ impl Renderer {
     /// quantization), the crop window's size.
     pub fn last_image(&self) -> Option<&FloatImage> {
         self.last_image.as_ref()
+    }
+
+    /// Where the last world block's time went (see `--stats`).
+    pub fn time_shares(&self) -> Option<TimeShares> {
+        self.last_time
     }
 
     /// The image files written so far.
@@ -206,7 +215,10 @@ impl Renderer {
             }
         }
         if let Some(world) = self.world.as_mut() {
-            world.scene.composite_all(&layers, world.hider);
+            let (scene, hider) = (&mut world.scene, world.hider);
+            world
+                .timing
+                .time(Part::Filtering, || scene.composite_all(&layers, hider));
         }
         for (loc, req, e) in failures {
             self.error(Some(loc), format!("{req} not rendered: {e}"));
@@ -287,7 +299,9 @@ impl Sink for Renderer {
             size,
             filter,
             pixel_samples,
+            timing: Arc::new(Timing::default()),
         });
+        let timing = frame.timing.clone();
         self.world = Some(World {
             options: options.clone(),
             hider,
@@ -296,6 +310,8 @@ impl Sink for Renderer {
                 let r = job.run(&frame);
                 (job, r)
             }),
+            timing,
+            clock: Clock::start(),
             next_index: 0,
             shaders: None,
         });
@@ -374,6 +390,7 @@ impl Sink for Renderer {
         let Some(world) = self.world.take() else {
             return Ok(());
         };
+        self.last_time = Some(TimeShares::of(&world.timing, world.clock.elapsed()));
         let o = &world.options;
         let background = match output::background(o) {
             Ok(b) => b,

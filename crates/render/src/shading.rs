@@ -63,6 +63,8 @@ pub struct PrimShader<'a> {
     pub spacing: Spacing,
     /// The camera is orthographic: `I` runs along +z rather than from the origin.
     pub orthographic: bool,
+    /// Where shading time is added up.
+    pub timing: &'a crate::timing::Timing,
 }
 
 /// One thread's buffers, kept between batches (and primitives).
@@ -233,11 +235,13 @@ impl PrimShader<'_> {
 
 impl PointShader for PrimShader<'_> {
     fn shade(&self, input: ShadeIn<'_>, out: ShadeOut<'_>) {
-        SCRATCH.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut scratch) => self.shade_with(&mut scratch, input, out),
-            // Re-entered on this thread (a shader that waits on rayon work can be handed
-            // another batch meanwhile): this batch gets buffers of its own.
-            Err(_) => self.shade_with(&mut Scratch::default(), input, out),
+        self.timing.time(crate::timing::Part::Shading, || {
+            SCRATCH.with(|cell| match cell.try_borrow_mut() {
+                Ok(mut scratch) => self.shade_with(&mut scratch, input, out),
+                // Re-entered on this thread (a shader that waits on rayon work can be
+                // handed another batch meanwhile): this batch gets buffers of its own.
+                Err(_) => self.shade_with(&mut Scratch::default(), input, out),
+            })
         });
     }
 }

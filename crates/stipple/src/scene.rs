@@ -76,6 +76,9 @@ pub fn run(cli: &Cli, report: &mut Report) -> ExitCode {
         report.primitives = renderer.stats().len() as u64;
         if cli.stats {
             eprint!("{}", render::format_table(renderer.stats()));
+            if let Some(t) = renderer.time_shares() {
+                eprintln!("{}", t.line());
+            }
         }
         if cli.progress {
             for f in renderer.written() {
