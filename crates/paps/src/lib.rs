@@ -46,6 +46,7 @@
 //! them. For Sides 2 the front and back coverage tallies replace the thesis's front and back
 //! point counts in its constructed-squares construction (fig. 2.3).
 
+mod dice;
 mod drive;
 pub mod error;
 pub mod fourway;

@@ -22,6 +22,14 @@
 //!
 //! A non-finite chord counts as too long, so a row with a non-finite point is shaded in
 //! full (the non-finite point itself is dropped later, as before).
+//!
+//! ## Sides 1
+//! Under RiSides 1 nothing back-facing reaches the image, so a picked point is shaded only
+//! when its colour reaches a front-facing point of the sampling lattice ([`push_live`]):
+//! through a shading cell above or below it that holds one, between its row's previous
+//! and next picks (the unpicked points between take their colour from it).
+
+use crate::lattice::Dims;
 
 /// Appends, for one shading row of `xs.len()` mapped points, whether each is picked: both
 /// ends, and greedily the farthest point within `spacing` (chain length) of the last pick.
@@ -92,6 +100,44 @@ pub(crate) fn picked_span(picked: &[bool], k: usize) -> usize {
         .iter()
         .rposition(|&p| p)
         .map_or(1, |prev| k - prev)
+}
+
+/// Appends, for each point of a dice's shading lattice, whether its colour reaches a
+/// front-facing point of the sampling lattice `front` (rows of `nu + 1`): whether any
+/// shading cell it colours holds one. A picked point colours the cells of the rows above
+/// and below it from its row's previous pick to its next (the unpicked points between are
+/// filled from it); an unpicked point colours nothing itself.
+pub(crate) fn push_live(front: &[bool], d: Dims, picked: &[bool], live: &mut Vec<bool>) {
+    let (mu, mv) = d.shading();
+    let (mu, mv, ru, rv) = (mu as usize, mv as usize, d.ru as usize, d.rv as usize);
+    let w = d.nu as usize + 1;
+    // Shading cell (c, r) holds a front-facing lattice point, edges included.
+    let cell: Vec<bool> = (0..mv)
+        .flat_map(|r| (0..mu).map(move |c| (c, r)))
+        .map(|(c, r)| {
+            (r * rv..=(r + 1) * rv)
+                .any(|l| front[l * w + c * ru..=l * w + (c + 1) * ru].contains(&true))
+        })
+        .collect();
+    for ll in 0..=mv {
+        let pk = &picked[ll * (mu + 1)..(ll + 1) * (mu + 1)];
+        let rows = ll.saturating_sub(1)..(ll + 1).min(mv);
+        for kk in 0..=mu {
+            if !pk[kk] {
+                live.push(false);
+                continue;
+            }
+            let lo = pk[..kk].iter().rposition(|&p| p).unwrap_or(kk);
+            let hi = pk[kk + 1..]
+                .iter()
+                .position(|&p| p)
+                .map_or(kk, |n| kk + 1 + n);
+            let reaches = rows
+                .clone()
+                .any(|r| cell[r * mu + lo..r * mu + hi].contains(&true));
+            live.push(reaches);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,453 @@
+//! A diced piece's second half (Steps 5–6 for a dice): colouring its sampling lattice from
+//! its shading lattice and sending the points it owns and its coverage.
+//!
+//! Why a module of its own: the dice is where the optimised mode's points are made, and
+//! its three coverage forms (per sampling cell, per shading cell, and the shading cells'
+//! fast path for 2 × 2) are the sampler's most performance-sensitive code; the
+//! classification and the chunk's batching stay in [`crate::optimised`].
+
+use crate::interface::{POLY_VERTICES, SentBatch};
+use crate::lattice::{self, Dims};
+use crate::measure::{self, CHANNELS};
+use crate::rows;
+use crate::soa::{Geo, Point, push_sent};
+use crate::stats::Stats;
+
+/// Is lattice point (k, l) one of the dice's four corners?
+pub(crate) fn is_corner(k: u32, l: u32, nu: u32, nv: u32) -> bool {
+    (k == 0 || k == nu) && (l == 0 || l == nv)
+}
+
+/// Reused buffers of [`Dice::emit`].
+#[derive(Default)]
+pub(crate) struct DiceScratch {
+    /// Colours of the shading lattice, channel-major: `grid[c][L * (mu + 1) + K]`.
+    grid: [Vec<f32>; CHANNELS],
+    /// One sampling row's colours at the shading columns, channel-major.
+    row: [Vec<f32>; CHANNELS],
+    /// One sampling row's interpolated colours, channel-major.
+    out: [Vec<f32>; CHANNELS],
+    /// The sampling columns' fractions j / ru inside a shading cell.
+    frac: Vec<f32>,
+}
+
+/// One piece diced into a lattice, with where its data lie in the chunk's batches.
+pub(crate) struct Dice {
+    /// Its lattice's sizes.
+    pub d: Dims,
+    /// Its u-v rectangle.
+    pub r: crate::UvRect,
+    /// Its corners a b c d, with their colours.
+    pub corners: [Point; 4],
+    /// Offset of its sampling lattice in the chunk's lattice batch.
+    pub lat: usize,
+    /// Offset of its shaded points in the chunk's shading batch.
+    pub shade: usize,
+    /// Sides 1: send front-facing points and samples only.
+    pub one_sided: bool,
+}
+
+/// Colours a dice's emit reads: the chunk's shading batch, the dice's picks (see `rows`) and,
+/// under Sides 1, its shading points' liveness (`None`: all live).
+pub(crate) type Colours<'a> = (&'a [Vec<f32>; CHANNELS], &'a [bool], Option<&'a [bool]>);
+
+impl Dice {
+    /// Colours the lattice (shaded points from the chunk's shading batch, the shading
+    /// points a row did not pick linear between its picks, the others bilinear within their
+    /// shading cell) and sends its owned points and its cells' coverage, row by row over
+    /// contiguous slices. A shading point that is not live (Sides 1: its colour reaches no
+    /// front-facing point) was not shaded and colours only back-facing points, which are not
+    /// sent.
+    pub(crate) fn emit(
+        &self,
+        lat: &Geo,
+        (shaded, picked, live): Colours<'_>,
+        sc: &mut DiceScratch,
+        b: &mut SentBatch,
+        st: &mut Stats,
+    ) {
+        let Dims { nu, nv, ru, rv } = self.d;
+        let (mu, mv) = (nu / ru, nv / rv);
+        let (w, gw) = ((nu + 1) as usize, (mu + 1) as usize);
+        // The shading lattice's colours, in the order they were queued; corners carried.
+        for g in sc.grid.iter_mut() {
+            g.clear();
+            g.resize(gw * (mv + 1) as usize, 0.0);
+        }
+        let mut s = self.shade;
+        for ll in 0..=mv {
+            let row = ll as usize * gw..(ll as usize + 1) * gw;
+            let pk = &picked[row.clone()];
+            let sparse = pk.contains(&false);
+            for kk in 0..=mu {
+                let (k, l) = (kk * ru, ll * rv);
+                let at = row.start + kk as usize;
+                if !pk[kk as usize] {
+                    // Coloured by `fill_row` below; counted where it is sent.
+                    st.interpolated += u64::from(owned(k, l, nu, nv, &self.r));
+                } else if is_corner(k, l, nu, nv) {
+                    let n = usize::from(k == nu) + 2 * usize::from(l == nv);
+                    for (g, &v) in sc.grid.iter_mut().zip(&self.corners[n].ch) {
+                        g[at] = v;
+                    }
+                } else if needs_colour(k, l, &self.d, &self.r, sparse)
+                    && live.is_none_or(|lv| lv[at])
+                {
+                    for (g, sh) in sc.grid.iter_mut().zip(shaded) {
+                        g[at] = sh[s];
+                    }
+                    s += 1;
+                }
+            }
+            if sparse {
+                for g in sc.grid.iter_mut() {
+                    rows::fill_row(&mut g[row.clone()], pk);
+                }
+            }
+        }
+        // The fractions of the sampling columns inside one shading cell.
+        sc.frac.clear();
+        sc.frac.extend((0..ru).map(|j| j as f32 / ru as f32));
+        let far_u = self.r.u1 == 1.0;
+        let far_v = self.r.v1 == 1.0;
+        let nk = nu as usize + usize::from(far_u);
+        let nl = nv + u32::from(far_v);
+        let end = self.lat + w * (nv + 1) as usize;
+        let all_finite = finite_all(&lat.x[self.lat..end])
+            & finite_all(&lat.y[self.lat..end])
+            & finite_all(&lat.z[self.lat..end]);
+        let interpolated_per_row = |l: u32| {
+            if l.is_multiple_of(rv) {
+                nk - nk.div_ceil(ru as usize)
+            } else {
+                nk
+            }
+        };
+        for l in 0..nl {
+            let ll = (l / rv).min(mv - 1);
+            let j = l - ll * rv;
+            let t = j as f32 / rv as f32;
+            let (top, bottom) = ((ll as usize) * gw, (ll as usize + 1) * gw);
+            for c in 0..CHANNELS {
+                let g = &sc.grid[c];
+                // The row's colours at the shading columns: a shading row itself where
+                // the sampling row lies on one (exact), else linear between two.
+                let row = &mut sc.row[c];
+                row.clear();
+                if j == 0 {
+                    row.extend_from_slice(&g[top..top + gw]);
+                } else if l == nv {
+                    row.extend_from_slice(&g[bottom..bottom + gw]);
+                } else {
+                    row.extend(
+                        g[top..top + gw]
+                            .iter()
+                            .zip(&g[bottom..bottom + gw])
+                            .map(|(&a, &z)| a + (z - a) * t),
+                    );
+                }
+                // Then linear along the row within each shading cell (the far column is
+                // the last shading column itself); only the first `nk` are owned.
+                let out = &mut sc.out[c];
+                out.clear();
+                lattice::lerp_row(row, &sc.frac, out);
+            }
+            st.interpolated += interpolated_per_row(l) as u64;
+            let at = self.lat + l as usize * w;
+            let q = at..at + nk;
+            let p = &mut b.points;
+            let all_sent = !self.one_sided || lat.front[q.clone()].iter().all(|&f| f);
+            if all_finite && all_sent {
+                p.u.extend_from_slice(&lat.u[q.clone()]);
+                p.v.extend_from_slice(&lat.v[q.clone()]);
+                p.x.extend_from_slice(&lat.x[q.clone()]);
+                p.y.extend_from_slice(&lat.y[q.clone()]);
+                p.z.extend_from_slice(&lat.z[q.clone()]);
+                p.front.extend_from_slice(&lat.front[q]);
+                for c in 0..3 {
+                    p.colour[c].extend_from_slice(&sc.out[c][..nk]);
+                    p.opacity[c].extend_from_slice(&sc.out[3 + c][..nk]);
+                }
+                st.sent += nk as u64;
+            } else {
+                for (n, g) in q.enumerate() {
+                    if lat.finite(g) && (lat.front[g] || !self.one_sided) {
+                        let mut pt = lat.point(g);
+                        pt.ch = std::array::from_fn(|c| sc.out[c][n]);
+                        push_sent(p, lat.u[g], lat.v[g], &pt);
+                        st.sent += 1;
+                    }
+                }
+            }
+        }
+        if ru == 2 && rv == 2 && all_finite && !self.one_sided {
+            self.cover_octagons(lat, b, st);
+            return;
+        }
+        if ru <= 2 && rv <= 2 && ru * rv > 1 {
+            self.cover_shading_cells(lat, b, st);
+            return;
+        }
+        // Step 6, coverage: one sample per lattice cell, its area by the diagonals'
+        // cross product (the shoelace formula of a quadrilateral), at the mean of its
+        // corners, with its first corner's facing, and its quad as the polygon.
+        let (n, cv) = (nu as usize, &mut b.coverage);
+        for l in 0..nv as usize {
+            let r0 = self.lat + l * w;
+            let r1 = r0 + w;
+            let (x0, x1) = (&lat.x[r0..r0 + w], &lat.x[r1..r1 + w]);
+            let (y0, y1) = (&lat.y[r0..r0 + w], &lat.y[r1..r1 + w]);
+            let (z0, z1) = (&lat.z[r0..r0 + w], &lat.z[r1..r1 + w]);
+            let f0 = &lat.front[r0..r0 + n];
+            // The four corners of every cell of the row, as slices of one length.
+            let (xa, xb, xc, xd) = (&x0[..n], &x0[1..], &x1[1..], &x1[..n]);
+            let (ya, yb, yc, yd) = (&y0[..n], &y0[1..], &y1[1..], &y1[..n]);
+            let (za, zb, zc, zd) = (&z0[..n], &z0[1..], &z1[1..], &z1[..n]);
+            let area = |k: usize| {
+                let (dx1, dy1) = (xc[k] - xa[k], yc[k] - ya[k]);
+                let (dx2, dy2) = (xd[k] - xb[k], yd[k] - yb[k]);
+                0.5 * (dx1 * dy2 - dy1 * dx2).abs()
+            };
+            let mean = |a: &[f32], b: &[f32], c: &[f32], d: &[f32], k: usize| {
+                (a[k] + b[k] + c[k] + d[k]) * 0.25
+            };
+            let at = cv.x.len();
+            let all_sent = !self.one_sided || f0.iter().all(|&f| f);
+            let mut dropped = 0.0f64;
+            if all_finite && all_sent {
+                for v in [&mut cv.x, &mut cv.y, &mut cv.z, &mut cv.area] {
+                    v.resize(at + n, 0.0);
+                }
+                cv.front.extend_from_slice(f0);
+                for (k, o) in cv.area[at..].iter_mut().enumerate() {
+                    *o = area(k);
+                }
+                for (k, o) in cv.x[at..].iter_mut().enumerate() {
+                    *o = mean(xa, xb, xc, xd, k);
+                }
+                for (k, o) in cv.y[at..].iter_mut().enumerate() {
+                    *o = mean(ya, yb, yc, yd, k);
+                }
+                for (k, o) in cv.z[at..].iter_mut().enumerate() {
+                    *o = mean(za, zb, zc, zd, k);
+                }
+                for (cs, px) in [
+                    (&[xa, xb, xc, xd], &mut cv.poly_x),
+                    (&[ya, yb, yc, yd], &mut cv.poly_y),
+                ] {
+                    // The quad a b c d, padded with d to the fixed vertex count.
+                    let start = px.len();
+                    px.resize(start + n * POLY_VERTICES, 0.0);
+                    let quads = px[start..].chunks_exact_mut(POLY_VERTICES);
+                    let corners = cs[0].iter().zip(cs[1]).zip(cs[2]).zip(cs[3]);
+                    for (o, (((&a, &b), &c), &d)) in quads.zip(corners) {
+                        o[0] = a;
+                        o[1] = b;
+                        o[2] = c;
+                        o[3..].fill(d);
+                    }
+                }
+            } else {
+                for k in 0..n {
+                    let c = [xa[k], xb[k], xc[k], xd[k], ya[k], yb[k], yc[k], yd[k]];
+                    let d = [za[k], zb[k], zc[k], zd[k]];
+                    if self.one_sided && !f0[k] {
+                        // Sides 1: a back-facing cell is not sent; its area still counts.
+                        dropped += f64::from(area(k));
+                    } else if c.into_iter().chain(d).all(f32::is_finite) {
+                        let (mx, my) = (mean(xa, xb, xc, xd, k), mean(ya, yb, yc, yd, k));
+                        let poly = measure::quad_polygon(
+                            [xa[k], ya[k]],
+                            [xb[k], yb[k]],
+                            [xc[k], yc[k]],
+                            [xd[k], yd[k]],
+                        );
+                        let centre = [mx, my, mean(za, zb, zc, zd, k)];
+                        cv.push(centre, area(k), f0[k], &poly);
+                    }
+                }
+            }
+            let (mut front_sum, mut back_sum) = (0.0f64, 0.0f64);
+            for (&a, &f) in cv.area[at..].iter().zip(&cv.front[at..]) {
+                let a = f64::from(a);
+                if f {
+                    front_sum += a;
+                } else {
+                    back_sum += a;
+                }
+            }
+            st.coverage_samples += (cv.x.len() - at) as u64;
+            st.front_area += front_sum;
+            st.back_area += back_sum + dropped;
+        }
+    }
+}
+
+impl Dice {
+    /// [`Dice::cover_shading_cells`] for the common case, 2 × 2 sampling cells per shading
+    /// cell, every point finite and both faces sent: the same samples, written over
+    /// contiguous slices a shading row at a time. Each cell's nine lattice points are a
+    /// leaf's a … i, so its polygon is the octagon a h b g d i c e.
+    fn cover_octagons(&self, lat: &Geo, b: &mut SentBatch, st: &mut Stats) {
+        let (mu, mv) = self.d.shading();
+        let (w, n) = (self.d.nu as usize + 1, mu as usize);
+        let cv = &mut b.coverage;
+        // Half the cross product of the diagonals: a quad's area (p in boundary order).
+        let quad = |p: [[f32; 2]; 4]| {
+            let (d1, d2) = (
+                [p[2][0] - p[0][0], p[2][1] - p[0][1]],
+                [p[3][0] - p[1][0], p[3][1] - p[1][1]],
+            );
+            0.5 * (d1[0] * d2[1] - d1[1] * d2[0]).abs()
+        };
+        for ll in 0..mv as usize {
+            let r0 = self.lat + 2 * ll * w;
+            let rows = [r0, r0 + w, r0 + 2 * w].map(|r| r..r + w);
+            let [x0, x1, x2] = rows.clone().map(|r| &lat.x[r]);
+            let [y0, y1, y2] = rows.clone().map(|r| &lat.y[r]);
+            let [z0, _, z2] = rows.clone().map(|r| &lat.z[r]);
+            let at = cv.x.len();
+            for v in [&mut cv.x, &mut cv.y, &mut cv.z, &mut cv.area] {
+                v.resize(at + n, 0.0);
+            }
+            cv.front
+                .extend(lat.front[rows[0].clone()].iter().step_by(2).take(n));
+            let (px, py) = (cv.poly_x.len(), cv.poly_y.len());
+            cv.poly_x.resize(px + n * POLY_VERTICES, 0.0);
+            cv.poly_y.resize(py + n * POLY_VERTICES, 0.0);
+            let polys = cv.poly_x[px..]
+                .chunks_exact_mut(POLY_VERTICES)
+                .zip(cv.poly_y[py..].chunks_exact_mut(POLY_VERTICES));
+            let outs = cv.x[at..]
+                .iter_mut()
+                .zip(&mut cv.y[at..])
+                .zip(&mut cv.z[at..])
+                .zip(&mut cv.area[at..]);
+            for (c, ((((ox, oy), oz), oa), (qx, qy))) in outs.zip(polys).enumerate() {
+                let k = 2 * c;
+                let p = |xs: &[f32], ys: &[f32], j: usize| [xs[k + j], ys[k + j]];
+                let (a, h, bb) = (p(x0, y0, 0), p(x0, y0, 1), p(x0, y0, 2));
+                let (e, f, g) = (p(x1, y1, 0), p(x1, y1, 1), p(x1, y1, 2));
+                let (cc, i, d) = (p(x2, y2, 0), p(x2, y2, 1), p(x2, y2, 2));
+                *oa = quad([a, h, f, e])
+                    + quad([h, bb, g, f])
+                    + quad([e, f, i, cc])
+                    + quad([f, g, d, i]);
+                *ox = (a[0] + bb[0] + cc[0] + d[0]) * 0.25;
+                *oy = (a[1] + bb[1] + cc[1] + d[1]) * 0.25;
+                *oz = (z0[k] + z0[k + 2] + z2[k] + z2[k + 2]) * 0.25;
+                for (o, v) in [a, h, bb, g, d, i, cc, e].into_iter().enumerate() {
+                    qx[o] = v[0];
+                    qy[o] = v[1];
+                }
+            }
+            let (mut front_sum, mut back_sum) = (0.0f64, 0.0f64);
+            for (&a, &f) in cv.area[at..].iter().zip(&cv.front[at..]) {
+                if f {
+                    front_sum += f64::from(a);
+                } else {
+                    back_sum += f64::from(a);
+                }
+            }
+            st.coverage_samples += n as u64;
+            st.front_area += front_sum;
+            st.back_area += back_sum;
+        }
+    }
+
+    /// Step 6, coverage, one sample per *shading* cell (for `ru, rv ≤ 2`): its polygon is
+    /// the cell's boundary through its `2 (ru + rv) ≤ 8` sampling points (a h b g d i c e
+    /// for a 2 × 2 cell, as a leaf's octagon), padded with its last vertex; its area the
+    /// sum of its sampling sub-quads' unsigned areas; its centre the mean of its four
+    /// corners; its facing its first corner's. The polygons tile the same region as the
+    /// sampling cells' quads would (they share the lattice's vertices), with a quarter of
+    /// the samples at PixelSamples 2: the object image clips and filters each sample over
+    /// the pixels it touches, and that was the adaptive sampler's largest cost over the
+    /// uniform one (whose cells are shading-sized).
+    fn cover_shading_cells(&self, lat: &Geo, b: &mut SentBatch, st: &mut Stats) {
+        let Dims { nu, ru, rv, .. } = self.d;
+        let (mu, mv) = self.d.shading();
+        let (w, ru, rv) = (nu as usize + 1, ru as usize, rv as usize);
+        let at = |k: usize, l: usize| self.lat + l * w + k;
+        let xy = |n: usize| [lat.x[n], lat.y[n]];
+        let cv = &mut b.coverage;
+        let mut boundary = [0usize; POLY_VERTICES];
+        for ll in 0..mv as usize {
+            for c in 0..mu as usize {
+                let (k0, l0) = (c * ru, ll * rv);
+                // The boundary, clockwise in u-v from the first corner.
+                let mut nb = 0;
+                for k in k0..k0 + ru {
+                    boundary[nb] = at(k, l0);
+                    nb += 1;
+                }
+                for l in l0..l0 + rv {
+                    boundary[nb] = at(k0 + ru, l);
+                    nb += 1;
+                }
+                for k in (k0 + 1..=k0 + ru).rev() {
+                    boundary[nb] = at(k, l0 + rv);
+                    nb += 1;
+                }
+                for l in (l0 + 1..=l0 + rv).rev() {
+                    boundary[nb] = at(k0, l);
+                    nb += 1;
+                }
+                let inner = (ru == 2 && rv == 2).then(|| at(k0 + 1, l0 + 1));
+                if !boundary[..nb].iter().chain(&inner).all(|&n| lat.finite(n)) {
+                    continue;
+                }
+                let mut area = 0.0f64;
+                for l in l0..l0 + rv {
+                    for k in k0..k0 + ru {
+                        let (a, b, d, c) = (at(k, l), at(k + 1, l), at(k + 1, l + 1), at(k, l + 1));
+                        area += measure::quad_area(xy(a), xy(b), xy(d), xy(c));
+                    }
+                }
+                let corners = [
+                    at(k0, l0),
+                    at(k0 + ru, l0),
+                    at(k0 + ru, l0 + rv),
+                    at(k0, l0 + rv),
+                ];
+                let mean = |f: &[f32]| corners.iter().map(|&n| f[n]).sum::<f32>() * 0.25;
+                let front = lat.front[corners[0]];
+                if self.one_sided && !front {
+                    st.back_area += area;
+                    continue;
+                }
+                let poly: [[f32; 2]; POLY_VERTICES] =
+                    std::array::from_fn(|v| xy(boundary[v.min(nb - 1)]));
+                cv.push(
+                    [mean(&lat.x), mean(&lat.y), mean(&lat.z)],
+                    area as f32,
+                    front,
+                    &poly,
+                );
+                st.add_area(area, front);
+            }
+        }
+    }
+}
+
+/// True when every value is finite (a branch-free fold the compiler vectorises).
+fn finite_all(v: &[f32]) -> bool {
+    v.iter()
+        .fold(0u32, |bad, x| bad | u32::from(!x.is_finite()))
+        == 0
+}
+
+/// Does the dice own lattice point (k, l)? Half-open, closed on the far edges.
+fn owned(k: u32, l: u32, nu: u32, nv: u32, r: &crate::UvRect) -> bool {
+    (k < nu || r.u1 == 1.0) && (l < nv || r.v1 == 1.0)
+}
+
+/// Is the colour of shading-lattice point (k, l) needed: sent, or used to interpolate an
+/// owned point? An unowned right column is needed only when sampling points lie before it
+/// (ru > 1) or its row is shaded sparsely (`sparse`: unpicked shading points lie before
+/// it), an unowned bottom row only when sampling points lie above it (rv > 1).
+pub(crate) fn needs_colour(k: u32, l: u32, d: &Dims, r: &crate::UvRect, sparse: bool) -> bool {
+    owned(k, l, d.nu, d.nv, r)
+        || (k == d.nu && l < d.nv && (d.ru > 1 || sparse))
+        || (l == d.nv && k < d.nu && d.rv > 1)
+}
