@@ -15,7 +15,7 @@ use ri::Attributes;
 use rib::Location;
 
 use crate::sampler::Sampler;
-use crate::shading::{PrimShader, PrimShaders, Spacing};
+use crate::shading::{DisplacedSurface, PrimShader, PrimShaders, Spacing};
 use crate::surface::PixelQuadric;
 use crate::timing::{Part, Timing};
 use crate::vars::PrimVars;
@@ -46,6 +46,9 @@ pub(crate) struct Job {
     pub shaders: Arc<PrimShaders>,
     pub attrs: Arc<Attributes>,
     pub sampler: Sampler,
+    /// `Attribute "displacementbound"` in camera space, when a displacement shader is
+    /// set: the sampler then sees the displaced surface.
+    pub displacement_bound: Option<f32>,
 }
 
 /// A job's outcome.
@@ -129,6 +132,28 @@ impl<S: PixelSpaceSurface> PixelSpaceSurface for TimedSurface<'_, S> {
 }
 
 impl Job {
+    /// Runs this job's sampler over `surface` (its mapping timed).
+    fn sample(
+        &self,
+        surface: &impl PixelSpaceSurface,
+        shader: &PrimShader<'_>,
+        sink: &mut ImageSink<'_>,
+        opts: &paps::Options,
+        timing: &Timing,
+    ) -> Result<paps::Stats, String> {
+        let timed = TimedSurface {
+            inner: surface,
+            timing,
+        };
+        match self.sampler {
+            Sampler::Uniform { points } => {
+                paps::sample_uniform(&timed, shader, sink, UniformGrid::with_count(points), opts)
+            }
+            _ => paps::sample(&timed, shader, sink, opts),
+        }
+        .map_err(|e| e.to_string())
+    }
+
     pub(crate) fn run(&self, frame: &FrameSetup) -> Result<Done, String> {
         let a = &self.attrs;
         let surface = PixelQuadric::new(
@@ -150,7 +175,18 @@ impl Job {
             },
             ..paps::Options::default()
         };
-        let whole = surface.whole_bound();
+        let displaced = self
+            .displacement_bound
+            .filter(|b| *b > 0.0 && self.shaders.displacement.is_some());
+        let whole = surface.bound_grown(
+            UvRect {
+                u0: 0.0,
+                u1: 1.0,
+                v0: 0.0,
+                v1: 1.0,
+            },
+            displaced.unwrap_or(0.0),
+        );
         if !opts.may_be_visible(&whole) {
             return Ok(Done {
                 layer: None,
@@ -200,6 +236,11 @@ impl Job {
             shaders: &self.shaders,
             spacing,
             orthographic: matches!(frame.camera.projection(), geom::Projection::Orthographic),
+            clipping: [
+                frame.camera.camera_depth(0.0),
+                frame.camera.camera_depth(1.0),
+            ],
+            texture_coordinates: a.texture_coordinates,
             timing: &frame.timing,
         };
         let mut sink = ImageSink {
@@ -207,21 +248,16 @@ impl Job {
             error: None,
             timing: &frame.timing,
         };
-        let timed = TimedSurface {
-            inner: &surface,
-            timing: &frame.timing,
-        };
-        let stats = match self.sampler {
-            Sampler::Uniform { points } => paps::sample_uniform(
-                &timed,
-                &shader,
-                &mut sink,
-                UniformGrid::with_count(points),
-                &opts,
-            ),
-            _ => paps::sample(&timed, &shader, &mut sink, &opts),
-        }
-        .map_err(|e| e.to_string())?;
+        let stats = match displaced {
+            Some(bound) => {
+                let displaced = DisplacedSurface {
+                    shader: &shader,
+                    bound,
+                };
+                self.sample(&displaced, &shader, &mut sink, &opts, &frame.timing)
+            }
+            None => self.sample(&surface, &shader, &mut sink, &opts, &frame.timing),
+        }?;
         if let Some(e) = sink.error {
             return Err(e.to_string());
         }

@@ -1,5 +1,5 @@
-//! The end of a frame: the imager, then every `Display` written with `Exposure` and
-//! `Quantize`.
+//! The end of a frame: every `Display` written with `Exposure` and `Quantize` (the
+//! imager has run before, see the renderer).
 //!
 //! Names: `"+name"` adds a display (the `+` is not part of the file name); a relative name
 //! is relative to the current directory, as other renderers have it. A frame with no
@@ -12,25 +12,6 @@ use ri::Options;
 
 /// The file a frame with no `Display` request is written to.
 pub const DEFAULT_DISPLAY: &str = "ri.tif";
-
-/// The `Imager "background"` colour, if that imager is set (RGB; default black).
-pub(crate) fn background(o: &Options) -> Result<Option<[f32; 3]>, String> {
-    let Some(imager) = &o.imager else {
-        return Ok(None);
-    };
-    if imager.name != "background" {
-        return Err(format!(
-            "Imager \"{}\" is not available (only \"background\"); ignored",
-            imager.name
-        ));
-    }
-    let c = imager
-        .params
-        .floats("background")
-        .or_else(|| imager.params.floats("bgcolor"))
-        .unwrap_or(&[0.0, 0.0, 0.0]);
-    Ok(Some([0, 1, 2].map(|k| c.get(k).copied().unwrap_or(0.0))))
-}
 
 /// The exposure and quantization of the options.
 pub(crate) fn settings(o: &Options) -> Result<OutputSettings, String> {

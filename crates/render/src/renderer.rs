@@ -228,6 +228,34 @@ impl Renderer {
         }
     }
 
+    /// The `Imager` shader over the finished image, before exposure and quantization.
+    fn run_imager(&mut self, world: &World, image: &mut FloatImage) {
+        let Some(request) = world.options.imager.as_deref() else {
+            return;
+        };
+        let fresh;
+        let library = match &world.shaders {
+            Some(cache) => cache.library(),
+            None => {
+                fresh = shade::ShaderLibrary::default();
+                &fresh
+            }
+        };
+        let mut messages = Vec::new();
+        let shader = library.imager(Some(request), &mut |m| messages.push(m));
+        for m in messages {
+            self.warn_once(&format!("imager:{m}"), None, m);
+        }
+        let Some(shader) = shader else {
+            return;
+        };
+        let mut rgba: Vec<[f32; 4]> = (0..image.len()).map(|p| image.rgba(p)).collect();
+        shade::apply_rgba(shader.as_ref(), &mut rgba, image.width() as usize);
+        for (p, v) in rgba.into_iter().enumerate() {
+            image.set_rgba(p, v);
+        }
+    }
+
     fn filter_of(&mut self, o: &Options) -> Arc<PixelFilter> {
         let f = &o.pixel_filter;
         match PixelFilter::from_name(&f.name, f.xwidth, f.ywidth) {
@@ -350,7 +378,8 @@ impl Sink for Renderer {
             return Ok(());
         };
         let cache = world.shaders.get_or_insert_with(|| {
-            let library = shade::ShaderLibrary::new(texture_search(&world.options, &prim.location));
+            let library = shade::ShaderLibrary::new(texture_search(&world.options, &prim.location))
+                .with_world_to_camera(world.options.world_to_camera);
             if let Some(kb) = texture_memory_kb(&world.options) {
                 library.textures().set_memory_limit_kb(kb);
             }
@@ -358,6 +387,13 @@ impl Sink for Renderer {
         });
         let mut messages = Vec::new();
         let shaders = cache.get(attrs, &mut |m| messages.push(m));
+        let displacement_bound = if shaders.displacement.is_some() {
+            cache
+                .library()
+                .displacement_bound(attrs, &mut |m| messages.push(m))
+        } else {
+            None
+        };
         for m in messages {
             self.warn_once(&format!("shade:{m}"), Some(prim.location.clone()), m);
         }
@@ -373,6 +409,7 @@ impl Sink for Renderer {
             shaders,
             attrs: attrs.clone(),
             sampler,
+            displacement_bound,
         });
         self.absorb(finished);
         Ok(())
@@ -392,14 +429,8 @@ impl Sink for Renderer {
         };
         self.last_time = Some(TimeShares::of(&world.timing, world.clock.elapsed()));
         let o = &world.options;
-        let background = match output::background(o) {
-            Ok(b) => b,
-            Err(w) => {
-                self.warn(None, w);
-                None
-            }
-        };
-        let image = world.scene.resolve(background);
+        let mut image = world.scene.resolve(None);
+        self.run_imager(&world, &mut image);
         if image.is_empty() {
             self.warn(
                 None,

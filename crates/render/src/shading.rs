@@ -18,6 +18,13 @@
 //!   the shading rate asks for, which the pieces' midpoints meet or beat — found from the
 //!   raster-space length of dPdu (dPdv), at most 1.
 //!
+//! Displacement (the `Displacement` shader) runs on those globals before the surface
+//! shader, which then sees the displaced `P` and `N` (and `I = P`); the sampler sees the
+//! displaced positions too only when `Attribute "displacementbound"` says how far they may
+//! move ([`DisplacedSurface`]): without a bound the pieces' conservative bounds cannot be
+//! kept, so the displacement bends the normals only (bump mapping), as renderers do when
+//! no bound is given. The `Atmosphere` shader runs after the surface shader on `Ci`, `Oi`.
+//!
 //! Shaders are built once per distinct surface and light list ([`ShaderCache`]), not per
 //! batch, and every batch reuses its thread's scratch buffers (the sampler calls from
 //! rayon threads), so shading allocates nothing per point.
@@ -27,9 +34,12 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
-use paps::{PointShader, ShadeIn, ShadeOut};
+use paps::{Bound3, PixelOut, PixelSpaceSurface, PointShader, ShadeIn, ShadeOut, UvRect};
 use ri::Attributes;
-use shade::{LightShader, PrimVar, ShaderLibrary, ShadingInput, ShadingOutput, SurfaceShader};
+use shade::{
+    DisplacementBuffer, DisplacementInput, DisplacementShader, LightShader, PrimVar, ShaderLibrary,
+    ShadingInput, ShadingOutput, StDerivatives, SurfaceShader, VolumeInput, VolumeShader,
+};
 
 use crate::surface::{CameraPoints, PixelQuadric};
 use crate::vars::PrimVars;
@@ -39,6 +49,10 @@ use crate::vars::PrimVars;
 pub struct PrimShaders {
     pub surface: Arc<dyn SurfaceShader>,
     pub lights: Vec<Arc<dyn LightShader>>,
+    /// The `Displacement` shader, if any.
+    pub displacement: Option<Arc<dyn DisplacementShader>>,
+    /// The `Atmosphere` shader, if any.
+    pub atmosphere: Option<Arc<dyn VolumeShader>>,
 }
 
 /// How `du` and `dv` are found for a batch.
@@ -63,6 +77,10 @@ pub struct PrimShader<'a> {
     pub spacing: Spacing,
     /// The camera is orthographic: `I` runs along +z rather than from the origin.
     pub orthographic: bool,
+    /// The near and far clipping planes (for volume shaders' `depth()`).
+    pub clipping: [f32; 2],
+    /// The corners of `TextureCoordinates`, for displacement shaders' (s, t) derivatives.
+    pub texture_coordinates: [[f32; 2]; 4],
     /// Where shading time is added up.
     pub timing: &'a crate::timing::Timing,
 }
@@ -83,6 +101,9 @@ struct Scratch {
     /// Zeros: the x and y of an orthographic `I`.
     zeros: Vec<f32>,
     user: Vec<Vec<f32>>,
+    /// (s, t) derivatives in (u, v), for displacement.
+    st_derivs: [Vec<f32>; 4],
+    displaced: DisplacementBuffer,
 }
 
 thread_local! {
@@ -124,18 +145,66 @@ fn v3(a: &[Vec<f32>; 3]) -> [&[f32]; 3] {
     [&a[0], &a[1], &a[2]]
 }
 
+/// The surface globals of a batch, borrowed from the scratch buffers.
+fn shading_input<'s>(
+    s: &'s Scratch,
+    user: &'s [PrimVar<'s>],
+    orthographic: bool,
+    n: usize,
+) -> ShadingInput<'s> {
+    let p = v3(&s.cam.p);
+    let i = if orthographic {
+        [&s.zeros[..], &s.zeros[..], p[2]]
+    } else {
+        p
+    };
+    ShadingInput {
+        p,
+        n: v3(&s.cam.n),
+        ng: v3(&s.cam.n),
+        i,
+        dpdu: v3(&s.cam.dpdu),
+        dpdv: v3(&s.cam.dpdv),
+        u: &s.u,
+        v: &s.v,
+        du: &s.du,
+        dv: &s.dv,
+        s: &s.s,
+        t: &s.t,
+        cs: rgb(&s.cs, n),
+        os: rgb(&s.os, n),
+        user,
+    }
+}
+
+fn user_vars<'s>(vars: &'s PrimVars, s: &'s Scratch) -> Vec<PrimVar<'s>> {
+    vars.user
+        .iter()
+        .zip(&s.user)
+        .map(|(var, data)| PrimVar {
+            name: &var.name,
+            ty: var.ty,
+            components: var.components,
+            data,
+        })
+        .collect()
+}
+
 impl PrimShader<'_> {
-    fn shade_with(&self, s: &mut Scratch, input: ShadeIn<'_>, out: ShadeOut<'_>) {
-        let n = input.u.len().min(input.v.len());
+    /// Fills `s` with the surface globals of the points `(u, v)`, displaced by the
+    /// `Displacement` shader if there is one. Returns the number of points, 0 if there is
+    /// nothing consistent to shade.
+    fn globals(&self, s: &mut Scratch, u64s: &[f64], v64s: &[f64]) -> usize {
+        let n = u64s.len().min(v64s.len());
         if n == 0 {
-            return;
+            return 0;
         }
-        let (u64s, v64s) = (&input.u[..n], &input.v[..n]);
+        let (u64s, v64s) = (&u64s[..n], &v64s[..n]);
         self.geometry.camera_points(u64s, v64s, &mut s.cam);
         if s.cam.p[0].len() != n {
             // The geometry evaluated a different count: nothing consistent to shade, and
             // paps's zeroed output (black, transparent) stands.
-            return;
+            return 0;
         }
         s.u.clear();
         s.u.extend(u64s.iter().map(|&x| x as f32));
@@ -153,45 +222,60 @@ impl PrimShader<'_> {
         for (var, buf) in vars.user.iter().zip(&mut s.user) {
             var.eval(&s.u, &s.v, buf);
         }
+        s.zeros.clear();
         if self.orthographic {
-            s.zeros.clear();
             s.zeros.resize(n, 0.0);
         }
+        if let Some(d) = &self.shaders.displacement {
+            self.displace(d.as_ref(), s, n);
+        }
+        n
+    }
+
+    /// Runs the displacement shader on the globals in `s` and replaces `P` and `N` by its
+    /// results; `Ng` becomes the displaced `N` too (for `bumpy`, `calculatenormal(P)` of
+    /// the displaced surface is exactly its geometric normal).
+    fn displace(&self, shader: &dyn DisplacementShader, s: &mut Scratch, n: usize) {
+        s.st_derivs = shade::displacement::texture_coordinate_derivatives(
+            self.texture_coordinates,
+            &s.u,
+            &s.v,
+        );
+        if s.displaced.p[0].len() != n {
+            s.displaced = DisplacementBuffer::new(n);
+        }
+        let mut displaced = std::mem::take(&mut s.displaced);
+        {
+            let sr = &*s;
+            let user = user_vars(self.vars, sr);
+            let [dsdu, dtdu, dsdv, dtdv] = &sr.st_derivs;
+            let input = DisplacementInput {
+                shading: shading_input(sr, &user, self.orthographic, n),
+                st: Some(StDerivatives {
+                    dsdu,
+                    dtdu,
+                    dsdv,
+                    dtdv,
+                }),
+            };
+            let ok = shade::displace(shader, &input, &mut displaced.output());
+            debug_assert!(ok.is_ok(), "{ok:?}");
+        }
+        for c in 0..3 {
+            s.cam.p[c].copy_from_slice(&displaced.p[c]);
+            s.cam.n[c].copy_from_slice(&displaced.n[c]);
+        }
+        s.displaced = displaced;
+    }
+
+    fn shade_with(&self, s: &mut Scratch, input: ShadeIn<'_>, out: ShadeOut<'_>) {
+        let n = self.globals(s, input.u, input.v);
+        if n == 0 {
+            return;
+        }
         let s = &*s;
-        let user: Vec<PrimVar<'_>> = vars
-            .user
-            .iter()
-            .zip(&s.user)
-            .map(|(var, data)| PrimVar {
-                name: &var.name,
-                ty: var.ty,
-                components: var.components,
-                data,
-            })
-            .collect();
-        let p = v3(&s.cam.p);
-        let i = if self.orthographic {
-            [&s.zeros[..], &s.zeros[..], p[2]]
-        } else {
-            p
-        };
-        let shading = ShadingInput {
-            p,
-            n: v3(&s.cam.n),
-            ng: v3(&s.cam.n),
-            i,
-            dpdu: v3(&s.cam.dpdu),
-            dpdv: v3(&s.cam.dpdv),
-            u: &s.u,
-            v: &s.v,
-            du: &s.du,
-            dv: &s.dv,
-            s: &s.s,
-            t: &s.t,
-            cs: rgb(&s.cs, n),
-            os: rgb(&s.os, n),
-            user: &user,
-        };
+        let user = user_vars(self.vars, s);
+        let shading = shading_input(s, &user, self.orthographic, n);
         let ShadeOut { colour, opacity } = out;
         let mut result = ShadingOutput {
             ci: colour,
@@ -206,6 +290,15 @@ impl PrimShader<'_> {
         // Every slice above has n values by construction; a mismatch would be a bug here,
         // and leaves the batch black and transparent rather than panicking in release.
         debug_assert!(checked.is_ok(), "{checked:?}");
+        if let Some(atmosphere) = &self.shaders.atmosphere {
+            let volume = VolumeInput {
+                p: shading.p,
+                i: shading.i,
+                clipping: self.clipping,
+            };
+            let checked = shade::attenuate(atmosphere.as_ref(), &volume, &mut result);
+            debug_assert!(checked.is_ok(), "{checked:?}");
+        }
     }
 
     fn fill_spacing(&self, s: &mut Scratch, n: usize) {
@@ -233,6 +326,35 @@ impl PrimShader<'_> {
     }
 }
 
+/// The surface the sampler sees when a displacement moves points and
+/// `Attribute "displacementbound"` says how far: positions and facing are those of the
+/// displaced surface (the same globals the shader then gets), and bounds are the
+/// surface's grown by the bound (camera space), so culling stays conservative.
+#[derive(Debug)]
+pub struct DisplacedSurface<'a> {
+    pub shader: &'a PrimShader<'a>,
+    /// The camera-space distance no point moves beyond.
+    pub bound: f32,
+}
+
+impl PixelSpaceSurface for DisplacedSurface<'_> {
+    fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
+        let run = |s: &mut Scratch| {
+            if self.shader.globals(s, u, v) > 0 {
+                self.shader.geometry.project(&s.cam, out);
+            }
+        };
+        SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut scratch) => run(&mut scratch),
+            Err(_) => run(&mut Scratch::default()),
+        });
+    }
+
+    fn bound(&self, rect: UvRect) -> Bound3 {
+        self.shader.geometry.bound_grown(rect, self.bound)
+    }
+}
+
 impl PointShader for PrimShader<'_> {
     fn shade(&self, input: ShadeIn<'_>, out: ShadeOut<'_>) {
         self.timing.time(crate::timing::Part::Shading, || {
@@ -246,13 +368,16 @@ impl PointShader for PrimShader<'_> {
     }
 }
 
-/// What decides a primitive's shaders: its `Surface` and its active lights, by identity.
+/// What decides a primitive's shaders: its `Surface`, its active lights, its
+/// `Displacement` and `Atmosphere`, by identity.
 /// The graphics state shares one `Arc` per `Surface` or `LightSource` request among every
 /// attribute set that inherits it, so the key tells apart exactly the requests.
 #[derive(Debug, PartialEq, Eq, Hash)]
 struct Key {
     surface: usize,
     lights: Vec<usize>,
+    displacement: usize,
+    atmosphere: usize,
 }
 
 /// A cache entry: the built shaders, and the requests they were built from, held so that
@@ -261,6 +386,8 @@ struct Key {
 struct Entry {
     _surface: Option<Arc<ri::Shader>>,
     _lights: Vec<Arc<ri::Light>>,
+    _displacement: Option<Arc<ri::Shader>>,
+    _atmosphere: Option<Arc<ri::Shader>>,
     shaders: Arc<PrimShaders>,
 }
 
@@ -323,6 +450,14 @@ impl ShaderCache {
                 .iter()
                 .map(|l| Arc::as_ptr(l) as usize)
                 .collect(),
+            displacement: attrs
+                .displacement
+                .as_ref()
+                .map_or(0, |s| Arc::as_ptr(s) as usize),
+            atmosphere: attrs
+                .atmosphere
+                .as_ref()
+                .map_or(0, |s| Arc::as_ptr(s) as usize),
         };
         let library = &self.library;
         let shaders = self
@@ -331,9 +466,13 @@ impl ShaderCache {
             .or_insert_with(|| Entry {
                 _surface: attrs.surface.clone(),
                 _lights: attrs.lights.clone(),
+                _displacement: attrs.displacement.clone(),
+                _atmosphere: attrs.atmosphere.clone(),
                 shaders: Arc::new(PrimShaders {
                     surface: library.surface(attrs.surface.as_deref(), warn),
                     lights: library.lights(&attrs.lights, warn),
+                    displacement: library.displacement(attrs.displacement.as_deref(), warn),
+                    atmosphere: library.volume(attrs.atmosphere.as_deref(), warn),
                 }),
             })
             .shaders

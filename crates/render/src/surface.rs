@@ -170,28 +170,25 @@ impl<'a> PixelQuadric<'a> {
         }
     }
 
-    /// The conservative 3D-pixel-space box of the u-v rectangle (crop-relative).
-    fn pixel_box(&self, u0: f32, u1: f32, v0: f32, v1: f32) -> Aabb {
+    /// The conservative 3D-pixel-space box of the u-v rectangle (crop-relative), its
+    /// camera-space box first grown by `margin` on every side.
+    fn pixel_box(&self, u0: f32, u1: f32, v0: f32, v1: f32, margin: f32) -> Aabb {
         let object = self.quadric.sub_bound(u0, u1, v0, v1);
         let camera = object.transformed(&self.to_camera.as_mat4());
+        let camera = if margin > 0.0 && !camera.is_empty() {
+            Aabb::new(
+                camera.min - Vec3::splat(margin),
+                camera.max + Vec3::splat(margin),
+            )
+        } else {
+            camera
+        };
         self.camera.pixel_bound(&camera)
     }
 
-    /// The whole primitive's crop-relative raster box.
-    pub fn whole_bound(&self) -> Bound3 {
-        self.bound(UvRect {
-            u0: 0.0,
-            u1: 1.0,
-            v0: 0.0,
-            v1: 1.0,
-        })
-    }
-}
-
-impl PixelSpaceSurface for PixelQuadric<'_> {
-    fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
-        let mut cp = CameraPoints::default();
-        self.camera_points(u, v, &mut cp);
+    /// Camera-space points (P and the oriented normal) in crop-relative 3D pixel space,
+    /// with the facing of each (its normal against the eye ray).
+    pub fn project(&self, cp: &CameraPoints, out: PixelOut<'_>) {
         let mut px = geom::PixelPoints::default();
         self.camera
             .to_pixel_batch(&cp.p[0], &cp.p[1], &cp.p[2], &mut px);
@@ -210,12 +207,15 @@ impl PixelSpaceSurface for PixelQuadric<'_> {
         }
     }
 
-    fn bound(&self, rect: UvRect) -> Bound3 {
+    /// A conservative bound of the u-v rectangle when every point may move up to `margin`
+    /// in camera space (a displacement's bound); `margin = 0` is the surface's own.
+    pub fn bound_grown(&self, rect: UvRect, margin: f32) -> Bound3 {
         let b = self.pixel_box(
             rect.u0 as f32,
             rect.u1 as f32,
             rect.v0 as f32,
             rect.v1 as f32,
+            margin,
         );
         if b.is_empty() {
             // Nothing there: a box no view volume reaches.
@@ -228,5 +228,27 @@ impl PixelSpaceSurface for PixelQuadric<'_> {
             min: [b.min.x - self.origin.0, b.min.y - self.origin.1, b.min.z],
             max: [b.max.x - self.origin.0, b.max.y - self.origin.1, b.max.z],
         }
+    }
+
+    /// The whole primitive's crop-relative raster box.
+    pub fn whole_bound(&self) -> Bound3 {
+        self.bound(UvRect {
+            u0: 0.0,
+            u1: 1.0,
+            v0: 0.0,
+            v1: 1.0,
+        })
+    }
+}
+
+impl PixelSpaceSurface for PixelQuadric<'_> {
+    fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
+        let mut cp = CameraPoints::default();
+        self.camera_points(u, v, &mut cp);
+        self.project(&cp, out);
+    }
+
+    fn bound(&self, rect: UvRect) -> Bound3 {
+        self.bound_grown(rect, 0.0)
     }
 }

@@ -249,12 +249,12 @@ fn imager_background_fills_behind_the_coverage() {
         scene(Depth::Float, &[], "")
     ));
     let img = with.last_image().unwrap();
-    // Every pixel: colour + (1 − α)·background (the disk is opaque, so opacity is α), and
-    // α itself is the coverage, unchanged by the imager.
+    // Every pixel: colour + (1 − α)·background, as RISpec's background imager has it,
+    // and then α = 1: the background is behind every pixel.
     let mut partial = 0;
     for p in 0..img.len() {
         let (c, c0) = (img.rgba(p), without.rgba(p));
-        assert_eq!(c[3], c0[3], "pixel {p}: alpha unchanged");
+        assert_eq!(c[3], 1.0, "pixel {p}: alpha 1 over the background");
         for k in 0..3 {
             let want = c0[k] + (1.0 - c0[3]) * bg[k];
             assert!(
@@ -267,9 +267,9 @@ fn imager_background_fills_behind_the_coverage() {
             partial += 1;
         }
     }
-    assert_eq!(img.rgba(0), [bg[0], bg[1], bg[2], 0.0], "an empty corner");
+    assert_eq!(img.rgba(0), [bg[0], bg[1], bg[2], 1.0], "an empty corner");
     assert!(partial > 8, "the rim has partly covered pixels ({partial})");
     // And in the file written.
     let s = readback::read(&dir.path().join("bg.exr"));
-    assert_eq!(&s.samples[..4], &[0.2f32, 0.4, 0.6, 0.0].map(f64::from));
+    assert_eq!(&s.samples[..4], &[0.2f32, 0.4, 0.6, 1.0].map(f64::from));
 }

@@ -161,7 +161,7 @@ impl DisplacementOutput<'_> {
 }
 
 /// Owned displaced `P` and `N` for `n` points.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct DisplacementBuffer {
     pub p: [Vec<f32>; 3],
     pub n: [Vec<f32>; 3],
