@@ -15,8 +15,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use film::{
-    COVERAGE_VERTICES, CoverageBatch, FilterKind, Hider, ObjectImage, PixelFilter, PixelRect,
-    PointBatch, SceneImage, Sides,
+    Banding, COVERAGE_VERTICES, CoverageBatch, FilterKind, Hider, ObjectImage, PixelFilter,
+    PixelRect, PointBatch, SceneImage, Sides,
 };
 
 /// Points on a 4 x 4 per pixel grid over a 256 x 256 pixel square, slightly jittered.
@@ -271,7 +271,7 @@ impl Frame {
 }
 
 /// The full frame's points, then its coverage, through the default gaussian 2×2, in rayon
-/// pools of 1 and 2 threads; prints each case's median time per frame.
+/// pools of 1 and 2 threads; prints each case's median wall and CPU time per frame.
 fn bench_frame(c: &mut Criterion) {
     let f = frame();
     let (points, coverage) = (f.point_sends(), f.coverage_sends());
@@ -281,22 +281,30 @@ fn bench_frame(c: &mut Criterion) {
     let mut medians = Vec::new();
     let mut g = c.benchmark_group("frame");
     g.sample_size(10);
-    g.measurement_time(std::time::Duration::from_secs(8));
-    for threads in [1, 2] {
+    g.measurement_time(Duration::from_secs(8));
+    g.warm_up_time(Duration::from_secs(1));
+    // `binned`: the parallel path's work on one thread, to tell its overhead from the
+    // pool's.
+    for (threads, banding, label) in [
+        (1, Banding::Auto, "1t"),
+        (1, Banding::Bands(216), "1t-binned"),
+        (2, Banding::Auto, "2t"),
+    ] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
         for what in ["points", "coverage"] {
-            let mut times = Vec::new();
-            g.bench_function(format!("{what}-gaussian-2-{threads}t"), |b| {
+            let (mut times, mut cpu) = (Vec::new(), Vec::new());
+            g.bench_function(format!("{what}-gaussian-2-{label}"), |b| {
                 b.iter_custom(|iters| {
                     let mut total = Duration::ZERO;
                     for _ in 0..iters {
                         let mut img =
                             ObjectImage::new(bounds, full, filter.clone(), Sides::One, 4.0)
                                 .unwrap();
-                        let start = Instant::now();
+                        img.set_banding(banding);
+                        let (start, cpu0) = (Instant::now(), cpu_time());
                         pool.install(|| {
                             for send in &points {
                                 if what == "points" {
@@ -312,20 +320,43 @@ fn bench_frame(c: &mut Criterion) {
                             }
                         });
                         let t = start.elapsed();
+                        if let (Some(a), Some(b)) = (cpu0, cpu_time()) {
+                            cpu.push(b.saturating_sub(a));
+                        }
                         times.push(t);
                         total += t;
                     }
                     total
                 })
             });
-            times.sort();
-            medians.push((what, threads, times[times.len() / 2]));
+            medians.push((what, label, median(&mut times), median(&mut cpu)));
         }
     }
     g.finish();
-    for (what, threads, t) in medians {
-        eprintln!("frame {what}, gaussian 2x2, {threads} thread(s): median {t:.3?} per frame");
+    for (what, label, t, cpu) in medians {
+        eprintln!(
+            "frame {what}, gaussian 2x2, {label}: median {t:.3?} per frame, \
+             {cpu:.3?} of CPU"
+        );
     }
+}
+
+fn median(v: &mut [Duration]) -> Duration {
+    v.sort();
+    v.get(v.len() / 2).copied().unwrap_or_default()
+}
+
+/// This process's CPU time (user + system) from `/proc/self/stat`, where there is one: on
+/// a shared machine the wall time of a parallel run says more about the other processes
+/// than about this one, and the CPU time shows the parallel overhead.
+fn cpu_time() -> Option<Duration> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses): utime and stime are the
+    // 12th and 13th, in clock ticks (100 per second on Linux).
+    let rest = stat.rsplit_once(')')?.1;
+    let mut f = rest.split_whitespace().skip(11);
+    let (u, s): (u64, u64) = (f.next()?.parse().ok()?, f.next()?.parse().ok()?);
+    Some(Duration::from_millis((u + s) * 10))
 }
 
 criterion_group!(frames, bench_frame);

@@ -208,6 +208,9 @@ pub struct ObjectImage {
     banding: Banding,
     /// Scratch for serial sends: one point's filter factors.
     factors: splat::Factors,
+    /// Scratch for parallel sends, kept from one send to the next (not counted in
+    /// [`ObjectImage::memory_bytes`]; about the size of the largest send's items).
+    scratch: bands::Scratch,
 }
 
 impl ObjectImage {
@@ -249,6 +252,7 @@ impl ObjectImage {
             clipper: GridClipper::default(),
             banding: Banding::default(),
             factors: splat::Factors::default(),
+            scratch: bands::Scratch::default(),
         })
     }
 

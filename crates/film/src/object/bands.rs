@@ -48,8 +48,9 @@ pub enum Banding {
     Auto,
     /// One band, on the calling thread.
     Serial,
-    /// This many bands (at least 1) over the image's rows, binned and splatted as in
-    /// `Auto`, whatever the send's size and the pool's (for tests and measurements).
+    /// At most this many bands (at least 1) over the image's rows, binned and splatted as
+    /// in `Auto`, whatever the send's size and the pool's (for tests and measurements).
+    /// Band heights are powers of two (a shift, not a division, per item).
     Bands(usize),
 }
 
@@ -76,12 +77,25 @@ struct Bins<T> {
     lists: Vec<Vec<T>>,
 }
 
+impl<T> Default for Bins<T> {
+    fn default() -> Self {
+        Self { lists: Vec::new() }
+    }
+}
+
 impl<T: Copy> Bins<T> {
     /// No items yet, for an image of `bands` bands.
+    #[cfg(test)]
     fn new(bands: usize) -> Self {
-        Self {
-            lists: (0..bands).map(|_| Vec::new()).collect(),
-        }
+        let mut b = Self::default();
+        b.reset(bands);
+        b
+    }
+
+    /// Empties the lists (keeping their allocations) for an image of `bands` bands.
+    fn reset(&mut self, bands: usize) {
+        self.lists.iter_mut().for_each(Vec::clear);
+        self.lists.resize_with(bands, Vec::new);
     }
 
     /// Lists `t` in bands `lo..=hi` (those past the image's are ignored).
@@ -135,7 +149,7 @@ impl ObjectImage {
             Banding::Serial => None,
             Banding::Bands(k) => {
                 let k = (k.max(1) as i64).min(rows);
-                Some(((rows + k - 1) / k) as i32)
+                Some(pow2_rows((rows + k - 1) / k))
             }
             Banding::Auto => {
                 let threads = rayon::current_num_threads();
@@ -152,7 +166,7 @@ impl ObjectImage {
                 let (_, hy) = self.filter.radius();
                 let span = f64::from((hi - lo).max(0.0) + 2.0 * hy + 2.0).min(rows as f64);
                 let per = (threads * BANDS_PER_THREAD) as f64;
-                Some(((span / per).ceil() as i32).clamp(MIN_BAND_ROWS, MAX_BAND_ROWS))
+                Some(pow2_rows((span / per).ceil() as i64).clamp(MIN_BAND_ROWS, MAX_BAND_ROWS))
             }
         }
     }
@@ -235,7 +249,8 @@ impl ObjectImage {
         let g = self.geometry();
         let filter = self.filter.clone();
         let radius = filter.radius();
-        let band_of = |row: i32| ((row - g.rect.y0) / h) as usize;
+        let shift = h.trailing_zeros();
+        let band_of = |row: i32| ((row - g.rect.y0) >> shift) as usize;
         let nbands = (g.rect.height() as usize).div_ceil(h as usize);
         // Chunks: (batch, first point, end, index in the send of the batch's first point).
         let mut chunks = Vec::new();
@@ -247,13 +262,20 @@ impl ObjectImage {
             }
             base += len;
         }
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.prepare(chunks.len(), n);
+        let Scratch {
+            point_bins, flags, ..
+        } = &mut scratch;
+        let binned = &mut point_bins[..chunks.len()];
         // 1. Bin.
-        let binned: Vec<(Bins<(u32, Reach)>, SendStats)> = chunks
-            .par_iter()
-            .map(|&(bi, s, e, _)| {
+        let chunk_stats: Vec<SendStats> = binned
+            .par_iter_mut()
+            .zip(&chunks)
+            .map(|(bins, &(bi, s, e, _))| {
                 let batch = &batches[bi];
                 let mut stats = SendStats::default();
-                let mut bins = Bins::new(nbands);
+                bins.reset(nbands);
                 for k in s..e {
                     match classify(&g, radius, batch, k) {
                         Class::OutsideVolume => stats.outside_volume += 1,
@@ -271,22 +293,22 @@ impl ObjectImage {
                         }
                     }
                 }
-                (bins, stats)
+                stats
             })
             .collect();
         // 2. Splat, band by band.
-        let splatted: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+        let (binned, splatted) = (&*binned, &*flags);
         let work: Vec<(usize, Band<'_>)> = self
             .bands(h)
             .into_iter()
             .enumerate()
-            .filter(|(b, _)| binned.iter().any(|(bins, _)| bins.has(*b)))
+            .filter(|(b, _)| binned.iter().any(|bins| bins.has(*b)))
             .collect();
         work.into_par_iter()
             .with_max_len(1)
             .for_each(|(b, mut band)| {
                 let mut scratch = Factors::default();
-                for (&(bi, s, _, base), (bins, _)) in chunks.iter().zip(&binned) {
+                for (&(bi, s, _, base), bins) in chunks.iter().zip(binned) {
                     let batch = &batches[bi];
                     for (k, reach) in bins.band(b) {
                         let k = s + *k as usize;
@@ -299,13 +321,11 @@ impl ObjectImage {
                 }
             });
         let mut stats = SendStats::default();
-        for (_, s) in &binned {
-            stats += *s;
+        for s in chunk_stats {
+            stats += s;
         }
-        stats.splatted = splatted
-            .iter()
-            .filter(|f| f.load(Ordering::Relaxed))
-            .count() as u64;
+        stats.splatted = count(splatted);
+        self.scratch = scratch;
         stats
     }
 
@@ -375,7 +395,8 @@ impl ObjectImage {
         let filter = self.filter.clone();
         let weights = filter.cells();
         let cells = weights.cell_range(g.rect);
-        let band_of = |row: i32| ((row - g.rect.y0) / h) as usize;
+        let shift = h.trailing_zeros();
+        let band_of = |row: i32| ((row - g.rect.y0) >> shift) as usize;
         let nbands = (g.rect.height() as usize).div_ceil(h as usize);
         let mut chunks = Vec::new();
         let mut base = 0;
@@ -386,16 +407,22 @@ impl ObjectImage {
             }
             base += len;
         }
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.prepare(chunks.len(), n);
+        let Scratch {
+            piece_bins, flags, ..
+        } = &mut scratch;
+        let binned = &mut piece_bins[..chunks.len()];
         // 1. Cut and bin.
-        let binned: Vec<(Bins<CovPiece>, SendStats)> = chunks
-            .par_iter()
-            .map(|&(batch, s, e, base)| {
-                let mut clipper = GridClipper::default();
+        let chunk_stats: Vec<SendStats> = binned
+            .par_iter_mut()
+            .zip(&chunks)
+            .map(|((bins, clipper), &(batch, s, e, base))| {
                 let mut stats = SendStats::default();
-                let mut bins = Bins::new(nbands);
+                bins.reset(nbands);
                 for k in s..e {
                     clip_sample(
-                        &mut clipper,
+                        clipper,
                         weights,
                         cells,
                         g.ns,
@@ -411,11 +438,11 @@ impl ObjectImage {
                         },
                     );
                 }
-                (bins, stats)
+                stats
             })
             .collect();
         // 2. Splat, band by band.
-        let splatted: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+        let (binned, splatted) = (&*binned, &*flags);
         let work: Vec<(usize, Band<'_>)> = self
             .bands(h)
             .into_iter()
@@ -427,7 +454,7 @@ impl ObjectImage {
             .with_max_len(1)
             .map(|(b, mut band)| {
                 let mut positive = false;
-                for (bins, _) in &binned {
+                for (bins, _) in binned {
                     for p in bins.band(b) {
                         let (any, pos) = splat_piece(weights, &g, &mut band, p);
                         if any {
@@ -440,14 +467,57 @@ impl ObjectImage {
             })
             .reduce(|| false, |a, b| a | b);
         let mut stats = SendStats::default();
-        for (_, s) in &binned {
-            stats += *s;
+        for s in chunk_stats {
+            stats += s;
         }
-        stats.splatted = splatted
-            .iter()
-            .filter(|f| f.load(Ordering::Relaxed))
-            .count() as u64;
+        stats.splatted = count(splatted);
+        self.scratch = scratch;
         (stats, positive)
+    }
+}
+
+/// The power of two at or above `rows` (in `1..=2^30`).
+fn pow2_rows(rows: i64) -> i32 {
+    (rows.clamp(1, 1 << 30) as u32).next_power_of_two() as i32
+}
+
+/// How many flags are set.
+fn count(flags: &[AtomicBool]) -> u64 {
+    flags.iter().filter(|f| f.load(Ordering::Relaxed)).count() as u64
+}
+
+/// What parallel sends keep from one send to the next: the chunks' lists, clippers and the
+/// items' "added something" flags. Reused, not reallocated: with several threads, freeing
+/// and re-faulting these large buffers at every send cost TLB shoot-downs across the pool
+/// (in the frame bench, a third of the time with 2 threads).
+#[derive(Debug, Default)]
+pub(super) struct Scratch {
+    point_bins: Vec<Bins<(u32, Reach)>>,
+    piece_bins: Vec<(Bins<CovPiece>, GridClipper)>,
+    flags: Vec<AtomicBool>,
+}
+
+impl Clone for Scratch {
+    /// Scratch holds nothing between sends worth copying.
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+impl Scratch {
+    /// Room for `chunks` chunks of either kind and `n` cleared flags.
+    fn prepare(&mut self, chunks: usize, n: usize) {
+        if self.point_bins.len() < chunks {
+            self.point_bins.resize_with(chunks, Bins::default);
+        }
+        if self.piece_bins.len() < chunks {
+            self.piece_bins.resize_with(chunks, Default::default);
+        }
+        self.flags.truncate(n);
+        self.flags
+            .iter()
+            .for_each(|f| f.store(false, Ordering::Relaxed));
+        self.flags.resize_with(n, || AtomicBool::new(false));
     }
 }
 
