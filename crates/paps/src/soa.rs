@@ -75,29 +75,40 @@ impl Pts {
     }
 }
 
+/// Reserves room for `n` more items. An empty vector too small is replaced by a fresh
+/// allocation instead of grown: growing would copy its stale old capacity (a recycled
+/// buffer, see `drive`) for nothing.
+pub(crate) fn reserve<T>(v: &mut Vec<T>, n: usize) {
+    if v.is_empty() && v.capacity() < n {
+        *v = Vec::with_capacity(n);
+    } else {
+        v.reserve(n);
+    }
+}
+
 /// Reserves room for `n` more points in a batch going to the sink.
 pub(crate) fn reserve_points(s: &mut SentPoints, n: usize) {
-    s.u.reserve(n);
-    s.v.reserve(n);
-    s.x.reserve(n);
-    s.y.reserve(n);
-    s.z.reserve(n);
+    reserve(&mut s.u, n);
+    reserve(&mut s.v, n);
+    reserve(&mut s.x, n);
+    reserve(&mut s.y, n);
+    reserve(&mut s.z, n);
     for c in 0..3 {
-        s.colour[c].reserve(n);
-        s.opacity[c].reserve(n);
+        reserve(&mut s.colour[c], n);
+        reserve(&mut s.opacity[c], n);
     }
-    s.front.reserve(n);
+    reserve(&mut s.front, n);
 }
 
 /// Reserves room for `n` more coverage samples.
 pub(crate) fn reserve_coverage(c: &mut SentCoverage, n: usize) {
-    c.x.reserve(n);
-    c.y.reserve(n);
-    c.z.reserve(n);
-    c.area.reserve(n);
-    c.front.reserve(n);
-    c.poly_x.reserve(n * crate::interface::POLY_VERTICES);
-    c.poly_y.reserve(n * crate::interface::POLY_VERTICES);
+    reserve(&mut c.x, n);
+    reserve(&mut c.y, n);
+    reserve(&mut c.z, n);
+    reserve(&mut c.area, n);
+    reserve(&mut c.front, n);
+    reserve(&mut c.poly_x, n * crate::interface::POLY_VERTICES);
+    reserve(&mut c.poly_y, n * crate::interface::POLY_VERTICES);
 }
 
 /// Pushes one point (with its u-v) onto a batch going to the sink.
@@ -149,17 +160,17 @@ impl Cells {
 
     /// Reserves room for `n` more pieces.
     pub fn reserve(&mut self, n: usize) {
-        self.lu.reserve(n);
-        self.lv.reserve(n);
-        self.i.reserve(n);
-        self.j.reserve(n);
+        reserve(&mut self.lu, n);
+        reserve(&mut self.lv, n);
+        reserve(&mut self.i, n);
+        reserve(&mut self.j, n);
         for p in self.corner.iter_mut() {
-            p.x.reserve(n);
-            p.y.reserve(n);
-            p.z.reserve(n);
-            p.front.reserve(n);
+            reserve(&mut p.x, n);
+            reserve(&mut p.y, n);
+            reserve(&mut p.z, n);
+            reserve(&mut p.front, n);
             for c in p.ch.iter_mut() {
-                c.reserve(n);
+                reserve(c, n);
             }
         }
     }
