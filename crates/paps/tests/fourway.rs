@@ -277,7 +277,7 @@ fn identical_sends_with_one_or_four_threads() {
         small_r: 6.0,
         sweep: 4.0,
     };
-    let run = |threads: usize, mode: SplitMode| {
+    let run = |threads: usize, (mode, one_sided): (SplitMode, bool)| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -286,13 +286,19 @@ fn identical_sends_with_one_or_four_threads() {
             let mut rec = Recorder::default();
             let o = Options {
                 mode,
+                one_sided,
                 ..opts(2.0, (40, 50))
             };
             let st = sample(&torus, &UvShader, &mut rec, &o).unwrap();
             (rec, st)
         })
     };
-    for mode in [SplitMode::FourWay, SplitMode::Optimised] {
+    let modes = [
+        (SplitMode::FourWay, false),
+        (SplitMode::Optimised, false),
+        (SplitMode::Optimised, true),
+    ];
+    for mode in modes {
         let (a, sa) = run(1, mode);
         let (b, sb) = run(4, mode);
         assert!(
