@@ -244,7 +244,7 @@ fn check_quadrants(img: &FloatImage) {
 }
 
 #[test]
-fn a_missing_texture_warns_once_and_shades_white() {
+fn a_missing_texture_warns_once_and_shades_black() {
     let (img, notices) = render(
         r#"WorldBegin
   Surface "texture_mapper" "mapname" "no-such-map"
@@ -260,7 +260,7 @@ WorldEnd
         .collect();
     assert_eq!(about.len(), 1, "{notices:?}");
     let (c, _) = colour_at(&img, 32, 20);
-    assert!(c.iter().all(|&ch| (ch - 1.0).abs() < 1e-4), "{c:?}");
+    assert!(c.iter().all(|&ch| ch.abs() < 1e-4), "{c:?}");
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //! ```
 //!
 //! `OUT_DIR` (default `examples/thesis`, relative to the workspace root) receives
-//! `santa.tif` and `flowers.tif`; with `PNG_DIR`, PNG copies are written there too, for
+//! `santa.tif`, `flowers.tif` and `book_cover.tif`; with `PNG_DIR`, PNG copies are written there too, for
 //! viewers that do not read TIFF.
 
 use std::path::PathBuf;
@@ -21,6 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (name, motif) in [
         ("santa", shade::motif::santa()),
         ("flowers", shade::motif::flowers()),
+        ("book_cover", shade::motif::book_cover()),
     ] {
         let path = out.join(format!("{name}.tif"));
         motif.write_tiff(&path)?;

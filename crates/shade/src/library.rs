@@ -226,13 +226,21 @@ impl ShaderLibrary {
                 "surface shader \"texture_mapper\" has no \"mapname\"; the surface is white".into(),
             );
         }
+        // A named map that cannot be read shades black, as RenderMan renderers do; with no
+        // name at all there is nothing to look up and the surface is lit white.
         let (mapname, texture) =
-            self.optional_texture(p, "texture_mapper", "mapname", "the texture is white");
+            self.optional_texture(p, "texture_mapper", "mapname", "the texture is black");
         TextureMapper {
             ka,
             kd,
             mapname,
-            texture: texture.unwrap_or_else(|| Arc::new(Texture::white())),
+            texture: texture.unwrap_or_else(|| {
+                Arc::new(if named {
+                    Texture::black()
+                } else {
+                    Texture::white()
+                })
+            }),
         }
     }
 

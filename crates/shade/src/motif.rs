@@ -1,5 +1,7 @@
-//! Procedural stand-ins for the thesis's two texture maps, "a santa motif" and "a flower
-//! motif" (thesis figs. 3.1 and 3.2), which were not published as files.
+//! Procedural stand-ins for the thesis's texture maps, "a santa motif" and "a flower
+//! motif" (thesis figs. 3.1 and 3.2), and the book cover of its chapter 1 example (fig.
+//! 1.1, the cover of Preparata and Shamos's *Computational Geometry*), none of which were
+//! published as files.
 //!
 //! Both are 256×256 RGB, built from discs, a triangle and rectangles with 4×4 supersampling
 //! for smooth edges. Only `+ − × ÷` and `sqrt` are used — operations IEEE 754 rounds
@@ -34,6 +36,9 @@ const BLACK: Rgb = [0.05, 0.05, 0.05];
 const LEAF: Rgb = [0.18, 0.50, 0.22];
 const LEAF_LIGHT: Rgb = [0.30, 0.62, 0.30];
 const YELLOW: Rgb = [1.0, 0.84, 0.20];
+const COVER_BLUE: Rgb = [0.10, 0.18, 0.45];
+const CREAM: Rgb = [0.95, 0.90, 0.75];
+const INK: Rgb = [0.12, 0.10, 0.20];
 const PETALS: [Rgb; 3] = [[0.95, 0.45, 0.65], [0.60, 0.45, 0.90], [1.0, 1.0, 1.0]];
 
 fn disc(x: f64, y: f64, cx: f64, cy: f64, r: f64) -> bool {
@@ -88,6 +93,53 @@ fn santa_at(x: f64, y: f64) -> Rgb {
     }
     if disc(x, y, 128.0, 176.0, 10.0) && y > 176.0 {
         c = DARK_RED;
+    }
+    c
+}
+
+/// The book cover: a blue cover with a cream title band (two lines of "text" bars), a
+/// convex polygon drawn in white around a scatter of yellow points (computational
+/// geometry's emblem: a convex hull), and a cream author line at the foot.
+fn book_cover_at(x: f64, y: f64) -> Rgb {
+    let mut c = COVER_BLUE;
+    if (24.0..=76.0).contains(&y) {
+        c = CREAM;
+        // Title "words": bars with gaps, on two lines.
+        let word = |x0: f64, x1: f64| (x0..=x1).contains(&x);
+        let line1 = (34.0..=46.0).contains(&y)
+            && (word(36.0, 104.0) || word(114.0, 162.0) || word(172.0, 220.0));
+        let line2 = (54.0..=66.0).contains(&y) && (word(60.0, 124.0) || word(134.0, 196.0));
+        if line1 || line2 {
+            c = INK;
+        }
+    }
+    // The hull: a hexagon's outline, 4 pixels wide, around (128, 156).
+    let (cx, cy) = (128.0, 156.0);
+    let h = 3.0f64.sqrt() / 2.0;
+    let inside = |r: f64| {
+        // A regular hexagon with flat top and bottom: |dy| ≤ h r and the slanted sides.
+        let (dx, dy) = ((x - cx).abs(), (y - cy).abs());
+        dy <= h * r && h * dx + 0.5 * dy <= h * r
+    };
+    if inside(64.0) && !inside(60.0) {
+        c = WHITE;
+    }
+    for (px, py) in [
+        (100.0, 140.0),
+        (150.0, 130.0),
+        (128.0, 172.0),
+        (112.0, 184.0),
+        (160.0, 170.0),
+        (90.0, 160.0),
+        (134.0, 150.0),
+    ] {
+        if disc(x, y, px, py, 4.0) {
+            c = YELLOW;
+        }
+    }
+    if (226.0..=238.0).contains(&y) && ((70.0..=120.0).contains(&x) || (132.0..=186.0).contains(&x))
+    {
+        c = CREAM;
     }
     c
 }
@@ -166,6 +218,11 @@ pub fn flowers() -> Motif {
     render(flowers_at)
 }
 
+/// The book cover of the thesis's chapter 1 example (256×256).
+pub fn book_cover() -> Motif {
+    render(book_cover_at)
+}
+
 impl Motif {
     /// Writes the image as an uncompressed 8-bit RGB TIFF.
     pub fn write_tiff(&self, path: &Path) -> Result<(), tiff::TiffError> {
@@ -200,6 +257,14 @@ mod tests {
         let f = flowers();
         // A flower's yellow heart at a cell centre.
         assert_eq!(px(&f, 32, 32), [255, 214, 51]);
+        let b = book_cover();
+        // Blue ground, cream title band, a title bar, the hull's white outline (its left
+        // corner at x = 64), a yellow point.
+        assert_eq!(px(&b, 4, 120), [26, 46, 115]);
+        assert_eq!(px(&b, 20, 30), [242, 230, 191]);
+        assert_eq!(px(&b, 50, 40), [31, 26, 51]);
+        assert_eq!(px(&b, 66, 156), [255, 255, 255]);
+        assert_eq!(px(&b, 100, 140), [255, 214, 51]);
     }
 
     #[test]

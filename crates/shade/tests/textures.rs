@@ -104,7 +104,7 @@ fn a_texture_is_read_once_and_shared() {
 }
 
 #[test]
-fn a_missing_texture_warns_once_and_is_white() {
+fn a_missing_texture_warns_once_and_is_black() {
     let lib = ShaderLibrary::default();
     let mut w = Warnings::default();
     let tm = shader(
@@ -115,12 +115,12 @@ fn a_missing_texture_warns_once_and_is_white() {
     let s1 = lib.surface(Some(&tm), &mut w.sink());
     let s2 = lib.surface(Some(&tm), &mut w.sink());
     assert_eq!(w.0.len(), 1, "{:?}", w.0);
-    assert!(w.0[0].contains("no_such_map") && w.0[0].contains("white"));
+    assert!(w.0[0].contains("no_such_map") && w.0[0].contains("black"));
     let batch = ShadingBatch::new(2);
     for s in [s1, s2] {
         let mut out = OutputBuffer::new(2);
         shade::shade(s.as_ref(), &batch.input(&[]), &[], &mut out.output()).unwrap();
-        assert_eq!(out.ci_at(1), [1.0; 3]);
+        assert_eq!(out.ci_at(1), [0.0; 3]);
     }
 }
 
@@ -210,6 +210,7 @@ fn the_committed_thesis_textures_are_the_generators_output() {
     for (name, motif) in [
         ("santa", shade::motif::santa()),
         ("flowers", shade::motif::flowers()),
+        ("book_cover", shade::motif::book_cover()),
     ] {
         let tex = read_tiff(&root.join(format!("{name}.tif"))).unwrap();
         let want = motif.to_texture().unwrap();
