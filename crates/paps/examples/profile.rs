@@ -46,6 +46,26 @@ fn cpu_seconds() -> f64 {
     (ticks(11) + ticks(12)) / 100.0
 }
 
+/// User + system CPU seconds of each thread of this process (Linux; empty elsewhere).
+fn thread_cpu_seconds() -> Vec<f64> {
+    let Ok(dir) = std::fs::read_dir("/proc/self/task") else {
+        return Vec::new();
+    };
+    let mut out: Vec<f64> = dir
+        .filter_map(|e| e.ok())
+        .filter_map(|e| std::fs::read_to_string(e.path().join("stat")).ok())
+        .map(|s| {
+            let rest = s.rsplit_once(')').map_or("", |(_, r)| r).to_owned();
+            let f: Vec<&str> = rest.split_whitespace().collect();
+            let ticks = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+            (ticks(11) + ticks(12)) / 100.0
+        })
+        .filter(|&t| t > 0.0)
+        .collect();
+    out.sort_by(|a, b| b.total_cmp(a));
+    out
+}
+
 /// Counts what it receives and keeps nothing.
 #[derive(Debug, Default)]
 struct Count(u64, u64);
@@ -88,6 +108,14 @@ fn fullframe(ps: f64, threads: usize, mode: SplitMode) {
         .install(|| sample(&sq, &UvShader, &mut sink, &o))
         .expect("sample");
     let (cpu, wall) = (cpu_seconds() - c0, t0.elapsed().as_secs_f64());
+    // The busiest thread's CPU time bounds the run from below whatever else shares the
+    // machine: total ÷ busiest is the speed-up the work's division allows.
+    let per_thread = thread_cpu_seconds();
+    let busiest = per_thread.first().copied().unwrap_or(0.0);
+    println!(
+        "per-thread cpu {per_thread:?} s: total / busiest {:.2}",
+        per_thread.iter().sum::<f64>() / busiest.max(1e-9)
+    );
     println!(
         "fullframe PS {ps} {mode:?} threads {threads}: wall {wall:.2} s, cpu {cpu:.2} s, \
          cpu/wall {:.2}, shaded {}, sent {} coverage {}, loops {:?}, peak RSS {:.0} MiB",
