@@ -29,7 +29,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 
 use super::splat::{
-    Band, Class, CovPiece, Factors, Geometry, Reach, classify, clip_sample, piece_rows,
+    Band, Class, Factors, Geometry, Reach, classify, clip_sample, sample_rows, sample_side,
     splat_piece, splat_point,
 };
 use super::{ACC, CoverageBatch, ObjectImage, PointBatch, SendStats, Sides, TAL};
@@ -359,27 +359,15 @@ impl ObjectImage {
         let clipper = &mut self.clipper;
         let mut stats = SendStats::default();
         let mut positive = false;
-        let mut sample = 0;
         for batch in batches {
             for k in 0..batch.z.len() {
                 let mut any = false;
-                clip_sample(
-                    clipper,
-                    weights,
-                    cells,
-                    g.ns,
-                    batch,
-                    k,
-                    sample,
-                    &mut stats,
-                    |p| {
-                        let (a, pos) = splat_piece(weights, &g, &mut band, &p);
-                        any |= a;
-                        positive |= pos;
-                    },
-                );
+                clip_sample(clipper, weights, cells, g.ns, batch, k, &mut stats, |p| {
+                    let (a, pos) = splat_piece(weights, &g, &mut band, &p);
+                    any |= a;
+                    positive |= pos;
+                });
                 stats.splatted += u64::from(any);
-                sample += 1;
             }
         }
         (stats, positive)
@@ -410,57 +398,65 @@ impl ObjectImage {
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.prepare(chunks.len(), n);
         let Scratch {
-            piece_bins, flags, ..
+            sample_bins, flags, ..
         } = &mut scratch;
-        let binned = &mut piece_bins[..chunks.len()];
-        // 1. Cut and bin.
+        let binned = &mut sample_bins[..chunks.len()];
+        // 1. Bin the samples by the rows their bounding boxes reach (cutting them here and
+        //    keeping the pieces measured slower: the pieces are many and large).
         let chunk_stats: Vec<SendStats> = binned
             .par_iter_mut()
             .zip(&chunks)
-            .map(|((bins, clipper), &(batch, s, e, base))| {
+            .map(|(bins, &(batch, s, e, _))| {
                 let mut stats = SendStats::default();
                 bins.reset(nbands);
                 for k in s..e {
-                    clip_sample(
-                        clipper,
-                        weights,
-                        cells,
-                        g.ns,
-                        batch,
-                        k,
-                        base + k,
-                        &mut stats,
-                        |p| {
-                            let (q0, q1) = piece_rows(weights, g.rect, &p);
-                            if q0 <= q1 {
-                                bins.push(p, band_of(q0), band_of(q1));
-                            }
-                        },
-                    );
+                    if sample_side(g.ns, batch, k, &mut stats).is_some() {
+                        let (q0, q1) = sample_rows(weights, g.rect, cells, batch, k);
+                        if q0 <= q1 {
+                            bins.push((k - s) as u32, band_of(q0), band_of(q1));
+                        }
+                    }
                 }
                 stats
             })
             .collect();
-        // 2. Splat, band by band.
+        // 2. Cut and splat, band by band: a sample listed in two bands is cut in both, the
+        //    same way, and each band adds the pieces' shares to its own rows.
         let (binned, splatted) = (&*binned, &*flags);
         let work: Vec<(usize, Band<'_>)> = self
             .bands(h)
             .into_iter()
             .enumerate()
-            .filter(|(b, _)| binned.iter().any(|(bins, _)| bins.has(*b)))
+            .filter(|(b, _)| binned.iter().any(|bins| bins.has(*b)))
             .collect();
         let positive = work
             .into_par_iter()
             .with_max_len(1)
             .map(|(b, mut band)| {
+                let mut clipper = GridClipper::default();
+                let mut ignored = SendStats::default();
                 let mut positive = false;
-                for (bins, _) in binned {
-                    for p in bins.band(b) {
-                        let (any, pos) = splat_piece(weights, &g, &mut band, p);
+                for (&(batch, s, _, base), bins) in chunks.iter().zip(binned) {
+                    for &k in bins.band(b) {
+                        let k = s + k as usize;
+                        let mut any = false;
+                        clip_sample(
+                            &mut clipper,
+                            weights,
+                            cells,
+                            g.ns,
+                            batch,
+                            k,
+                            &mut ignored,
+                            |p| {
+                                let (a, pos) = splat_piece(weights, &g, &mut band, &p);
+                                any |= a;
+                                positive |= pos;
+                            },
+                        );
                         if any {
-                            splatted[p.sample].store(true, Ordering::Relaxed);
+                            splatted[base + k].store(true, Ordering::Relaxed);
                         }
-                        positive |= pos;
                     }
                 }
                 positive
@@ -486,14 +482,14 @@ fn count(flags: &[AtomicBool]) -> u64 {
     flags.iter().filter(|f| f.load(Ordering::Relaxed)).count() as u64
 }
 
-/// What parallel sends keep from one send to the next: the chunks' lists, clippers and the
-/// items' "added something" flags. Reused, not reallocated: with several threads, freeing
+/// What parallel sends keep from one send to the next: the chunks' lists and the items'
+/// "added something" flags. Reused, not reallocated: with several threads, freeing
 /// and re-faulting these large buffers at every send cost TLB shoot-downs across the pool
 /// (in the frame bench, a third of the time with 2 threads).
 #[derive(Debug, Default)]
 pub(super) struct Scratch {
     point_bins: Vec<Bins<(u32, Reach)>>,
-    piece_bins: Vec<(Bins<CovPiece>, GridClipper)>,
+    sample_bins: Vec<Bins<u32>>,
     flags: Vec<AtomicBool>,
 }
 
@@ -510,8 +506,8 @@ impl Scratch {
         if self.point_bins.len() < chunks {
             self.point_bins.resize_with(chunks, Bins::default);
         }
-        if self.piece_bins.len() < chunks {
-            self.piece_bins.resize_with(chunks, Default::default);
+        if self.sample_bins.len() < chunks {
+            self.sample_bins.resize_with(chunks, Bins::default);
         }
         self.flags.truncate(n);
         self.flags

@@ -12,7 +12,7 @@ use super::{ACC, COVERAGE_VERTICES, CoverageBatch, PointBatch, SendStats, TAL, c
 use crate::cellfilter::CellWeights;
 use crate::clip::{GridClipper, signed_area};
 use crate::filter::PixelFilter;
-use crate::floor::floor_f32;
+use crate::floor::{floor_f32, floor_f64};
 use crate::rect::PixelRect;
 
 /// What a send needs of the image, shared by its bands.
@@ -207,8 +207,6 @@ pub(super) fn splat_point(
 /// A coverage polygon's share of one cell, signed and in pixel units, ready to add.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct CovPiece {
-    /// Index of the sample in the send (over all its batches).
-    pub sample: usize,
     pub side: u32,
     pub i: i32,
     pub j: i32,
@@ -218,7 +216,7 @@ pub(super) struct CovPiece {
 }
 
 /// Cuts sample `k` of `batch` along the grid and calls `f` with each piece, in order;
-/// counts `outside_volume` and `culled_back`. `sample` is the sample's index in the send.
+/// counts `outside_volume` and `culled_back`.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub(super) fn clip_sample(
@@ -228,25 +226,14 @@ pub(super) fn clip_sample(
     ns: usize,
     batch: &CoverageBatch<'_>,
     k: usize,
-    sample: usize,
     stats: &mut SendStats,
     f: impl FnMut(CovPiece),
 ) {
-    let xs = &batch.poly_x[k * COVERAGE_VERTICES..][..COVERAGE_VERTICES];
-    let ys = &batch.poly_y[k * COVERAGE_VERTICES..][..COVERAGE_VERTICES];
-    let usable = (0.0..=1.0).contains(&batch.z[k]) && xs.iter().chain(ys).all(|v| v.is_finite());
-    if !usable {
-        stats.outside_volume += 1;
-        return;
-    }
-    let side = if batch.front[k] {
-        0
-    } else if ns == 2 {
-        1
-    } else {
-        stats.culled_back += 1;
+    let Some(side) = sample_side(ns, batch, k, stats) else {
         return;
     };
+    let xs = &batch.poly_x[k * COVERAGE_VERTICES..][..COVERAGE_VERTICES];
+    let ys = &batch.poly_y[k * COVERAGE_VERTICES..][..COVERAGE_VERTICES];
     let total = signed_area(xs, ys);
     if total == 0.0 {
         return;
@@ -261,7 +248,6 @@ pub(super) fn clip_sample(
     let mut f = f;
     clipper.clip(xs, ys, scale, cells, |p| {
         f(CovPiece {
-            sample,
             side,
             i: p.i,
             j: p.j,
@@ -270,6 +256,62 @@ pub(super) fn clip_sample(
             my: sign * km * p.my,
         });
     });
+}
+
+/// The side sample `k` of `batch` is cut for, or `None` (counting `outside_volume` or
+/// `culled_back`) if it is skipped.
+#[inline]
+pub(super) fn sample_side(
+    ns: usize,
+    batch: &CoverageBatch<'_>,
+    k: usize,
+    stats: &mut SendStats,
+) -> Option<u32> {
+    let xs = &batch.poly_x[k * COVERAGE_VERTICES..][..COVERAGE_VERTICES];
+    let ys = &batch.poly_y[k * COVERAGE_VERTICES..][..COVERAGE_VERTICES];
+    let usable = (0.0..=1.0).contains(&batch.z[k]) && xs.iter().chain(ys).all(|v| v.is_finite());
+    if !usable {
+        stats.outside_volume += 1;
+        return None;
+    }
+    if batch.front[k] {
+        Some(0)
+    } else if ns == 2 {
+        Some(1)
+    } else {
+        stats.culled_back += 1;
+        None
+    }
+}
+
+/// The image rows, `lo..=hi` (possibly empty), that every piece of (usable) sample `k`
+/// can reach: those that see the cell rows of its bounding box within `cells`, computed
+/// as [`GridClipper::clip`] finds them.
+#[inline]
+pub(super) fn sample_rows(
+    weights: &CellWeights,
+    rect: PixelRect,
+    cells: PixelRect,
+    batch: &CoverageBatch<'_>,
+    k: usize,
+) -> (i32, i32) {
+    let ys = &batch.poly_y[k * COVERAGE_VERTICES..][..COVERAGE_VERTICES];
+    let s = f64::from(weights.scale());
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &y in ys {
+        let v = f64::from(y) * s;
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    let cell = |v: f64| floor_f64(v).clamp(-4.0e9, 4.0e9) as i64;
+    let j0 = cell(lo).max(i64::from(cells.y0));
+    let j1 = cell(hi).min(i64::from(cells.y1) - 1);
+    if j0 > j1 {
+        return (0, -1);
+    }
+    let (q0, _) = weights.pixels(j0 as i32, false);
+    let (_, q1) = weights.pixels(j1 as i32, false);
+    (q0.max(rect.y0), q1.min(rect.y1 - 1))
 }
 
 /// The image rows whose pixels see the piece's cell row, `lo..=hi` (possibly empty).
