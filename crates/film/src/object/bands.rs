@@ -72,45 +72,90 @@ const PAR_MIN_POINTS: usize = 4096;
 const PAR_MIN_SAMPLES: usize = 1024;
 
 /// One chunk's items listed per band of the image, each list in item order.
+///
+/// Flat, not a list per band: the buffers are kept from send to send, and per-band lists
+/// would each keep the capacity of the largest send that reached their band (hundreds of
+/// megabytes over a frame), where these stay at about a chunk's size.
 #[derive(Debug)]
 struct Bins<T> {
-    lists: Vec<Vec<T>>,
+    /// Items as pushed, with their first and last band.
+    tagged: Vec<(T, u32, u32)>,
+    /// Band `b0 + k` lists `items[offsets[k]..offsets[k + 1]]`.
+    b0: usize,
+    offsets: Vec<u32>,
+    items: Vec<T>,
 }
 
 impl<T> Default for Bins<T> {
     fn default() -> Self {
-        Self { lists: Vec::new() }
+        Self {
+            tagged: Vec::new(),
+            b0: 0,
+            offsets: Vec::new(),
+            items: Vec::new(),
+        }
     }
 }
 
 impl<T: Copy> Bins<T> {
-    /// No items yet, for an image of `bands` bands.
-    #[cfg(test)]
-    fn new(bands: usize) -> Self {
-        let mut b = Self::default();
-        b.reset(bands);
-        b
+    /// Empties the lists, keeping the allocations.
+    fn reset(&mut self) {
+        self.tagged.clear();
+        self.offsets.clear();
+        self.items.clear();
     }
 
-    /// Empties the lists (keeping their allocations) for an image of `bands` bands.
-    fn reset(&mut self, bands: usize) {
-        self.lists.iter_mut().for_each(Vec::clear);
-        self.lists.resize_with(bands, Vec::new);
-    }
-
-    /// Lists `t` in bands `lo..=hi` (those past the image's are ignored).
+    /// Lists `t` in bands `lo..=hi`; call [`Bins::finish`] before reading.
     #[inline]
     fn push(&mut self, t: T, lo: usize, hi: usize) {
-        for b in lo..=hi {
-            if let Some(list) = self.lists.get_mut(b) {
-                list.push(t);
+        self.tagged.push((t, lo as u32, hi as u32));
+    }
+
+    /// Sorts the pushed items into their bands (a counting sort, so each band keeps the
+    /// push order).
+    fn finish(&mut self) {
+        let (mut b0, mut b1) = (u32::MAX, 0);
+        for &(_, lo, hi) in &self.tagged {
+            b0 = b0.min(lo);
+            b1 = b1.max(hi);
+        }
+        self.offsets.clear();
+        self.items.clear();
+        let Some(&(first, _, _)) = self.tagged.first() else {
+            self.b0 = 0;
+            return;
+        };
+        let nb = (b1 - b0) as usize + 1;
+        self.b0 = b0 as usize;
+        self.offsets.resize(nb + 1, 0);
+        for &(_, lo, hi) in &self.tagged {
+            for b in lo..=hi {
+                self.offsets[(b - b0) as usize + 1] += 1;
+            }
+        }
+        for b in 0..nb {
+            self.offsets[b + 1] += self.offsets[b];
+        }
+        // Every slot is written below; `first` only fills the buffer.
+        self.items.resize(self.offsets[nb] as usize, first);
+        let mut fill = self.offsets[..nb].to_vec();
+        for &(t, lo, hi) in &self.tagged {
+            for b in lo..=hi {
+                let f = &mut fill[(b - b0) as usize];
+                self.items[*f as usize] = t;
+                *f += 1;
             }
         }
     }
 
     /// The items listed for band `b`, in order.
     fn band(&self, b: usize) -> &[T] {
-        self.lists.get(b).map_or(&[], |l| l.as_slice())
+        match b.checked_sub(self.b0) {
+            Some(k) if k + 1 < self.offsets.len() => {
+                &self.items[self.offsets[k] as usize..self.offsets[k + 1] as usize]
+            }
+            _ => &[],
+        }
     }
 
     fn has(&self, b: usize) -> bool {
@@ -251,7 +296,6 @@ impl ObjectImage {
         let radius = filter.radius();
         let shift = h.trailing_zeros();
         let band_of = |row: i32| ((row - g.rect.y0) >> shift) as usize;
-        let nbands = (g.rect.height() as usize).div_ceil(h as usize);
         // Chunks: (batch, first point, end, index in the send of the batch's first point).
         let mut chunks = Vec::new();
         let mut base = 0;
@@ -275,7 +319,7 @@ impl ObjectImage {
             .map(|(bins, &(bi, s, e, _))| {
                 let batch = &batches[bi];
                 let mut stats = SendStats::default();
-                bins.reset(nbands);
+                bins.reset();
                 for k in s..e {
                     match classify(&g, radius, batch, k) {
                         Class::OutsideVolume => stats.outside_volume += 1,
@@ -293,6 +337,7 @@ impl ObjectImage {
                         }
                     }
                 }
+                bins.finish();
                 stats
             })
             .collect();
@@ -385,7 +430,6 @@ impl ObjectImage {
         let cells = weights.cell_range(g.rect);
         let shift = h.trailing_zeros();
         let band_of = |row: i32| ((row - g.rect.y0) >> shift) as usize;
-        let nbands = (g.rect.height() as usize).div_ceil(h as usize);
         let mut chunks = Vec::new();
         let mut base = 0;
         for b in batches {
@@ -408,7 +452,7 @@ impl ObjectImage {
             .zip(&chunks)
             .map(|(bins, &(batch, s, e, _))| {
                 let mut stats = SendStats::default();
-                bins.reset(nbands);
+                bins.reset();
                 for k in s..e {
                     if sample_side(g.ns, batch, k, &mut stats).is_some() {
                         let (q0, q1) = sample_rows(weights, g.rect, cells, batch, k);
@@ -417,6 +461,7 @@ impl ObjectImage {
                         }
                     }
                 }
+                bins.finish();
                 stats
             })
             .collect();
@@ -746,18 +791,19 @@ mod tests {
 
     #[test]
     fn bins_list_items_per_band_in_order() {
-        // Items 0..5 reaching bands (2..=3), (3), (5..=6), (2), (3..=5), (6..=9) of 8.
-        let mut bins = Bins::new(8);
+        // Items 0..5 reaching bands (2..=3), (3), (5..=6), (2), (3..=5), (6..=7).
+        let mut bins = Bins::default();
         for (t, lo, hi) in [
             (0, 2, 3),
             (1, 3, 3),
             (2, 5, 6),
             (3, 2, 2),
             (4, 3, 5),
-            (5, 6, 9),
+            (5, 6, 7),
         ] {
             bins.push(t, lo, hi);
         }
+        bins.finish();
         assert_eq!(bins.band(1), &[] as &[i32]);
         assert_eq!(bins.band(2), &[0, 3]);
         assert_eq!(bins.band(3), &[0, 1, 4]);
@@ -766,5 +812,14 @@ mod tests {
         assert_eq!(bins.band(6), &[2, 5]);
         assert_eq!(bins.band(7), &[5]);
         assert!(!bins.has(8) && !bins.has(0));
+        // Reused: nothing of the first round remains.
+        bins.reset();
+        bins.push(9, 4, 4);
+        bins.finish();
+        assert_eq!(bins.band(4), &[9]);
+        assert!(!bins.has(2) && !bins.has(3) && !bins.has(5));
+        bins.reset();
+        bins.finish();
+        assert!((0..10).all(|b| !bins.has(b)));
     }
 }
