@@ -173,6 +173,7 @@ impl Job {
                 Sampler::FourWay => paps::SplitMode::FourWay,
                 _ => paps::SplitMode::Optimised,
             },
+            one_sided: a.sides == 1,
             ..paps::Options::default()
         };
         let displaced = self

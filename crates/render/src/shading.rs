@@ -12,11 +12,11 @@
 //! - `I = P` in perspective (the eye is camera space's origin); in an orthographic view
 //!   every eye ray runs along +z, so `I = (0, 0, Pz)` — the direction the surface adapter
 //!   also uses to decide facing, so `faceforward` and the hider agree.
-//! - `du`, `dv`: paps does not say how big the piece a point stands for was, so they are
-//!   estimated ([`Spacing`]): on the uniform grid the grid step; with the adaptive
-//!   samplers the u (v) step that moves `sqrt(ShadingRate)` pixels on screen — the spacing
-//!   the shading rate asks for, which the pieces' midpoints meet or beat — found from the
-//!   raster-space length of dPdu (dPdv), at most 1.
+//! - `du`, `dv`: the sampler's spacing of the shaded points (`paps::ShadeIn::du`, `dv`:
+//!   the shading lattice's cell, or the size of the pieces a split's midpoint is a corner
+//!   of; the uniform grid's step). Where it has none below 1 (the root's four corners), an
+//!   estimate ([`Spacing`]): the u (v) step that moves `sqrt(ShadingRate)` pixels on
+//!   screen, from the raster-space length of dPdu (dPdv), at most 1.
 //!
 //! Displacement (the `Displacement` shader) runs on those globals before the surface
 //! shader, which then sees the displaced `P` and `N` (and `I = P`); the sampler sees the
@@ -53,6 +53,12 @@ pub struct PrimShaders {
     pub displacement: Option<Arc<dyn DisplacementShader>>,
     /// The `Atmosphere` shader, if any.
     pub atmosphere: Option<Arc<dyn VolumeShader>>,
+    /// The `Interior` and `Exterior` shaders, if any. RISpec applies them to rays traced
+    /// through a surface's inside and outside; this renderer traces no rays yet, so they are
+    /// built (their names and parameters checked, with warnings) but never run, as in a
+    /// REYES renderer without ray tracing.
+    pub interior: Option<Arc<dyn VolumeShader>>,
+    pub exterior: Option<Arc<dyn VolumeShader>>,
 }
 
 /// How `du` and `dv` are found for a batch.
@@ -194,7 +200,14 @@ impl PrimShader<'_> {
     /// Fills `s` with the surface globals of the points `(u, v)`, displaced by the
     /// `Displacement` shader if there is one. Returns the number of points, 0 if there is
     /// nothing consistent to shade.
-    fn globals(&self, s: &mut Scratch, u64s: &[f64], v64s: &[f64]) -> usize {
+    /// `spacing` is the sampler's du and dv of each point, where it tells them.
+    fn globals(
+        &self,
+        s: &mut Scratch,
+        u64s: &[f64],
+        v64s: &[f64],
+        spacing: Option<(&[f64], &[f64])>,
+    ) -> usize {
         let n = u64s.len().min(v64s.len());
         if n == 0 {
             return 0;
@@ -210,7 +223,7 @@ impl PrimShader<'_> {
         s.u.extend(u64s.iter().map(|&x| x as f32));
         s.v.clear();
         s.v.extend(v64s.iter().map(|&x| x as f32));
-        self.fill_spacing(s, n);
+        self.fill_spacing(s, n, spacing);
         let vars = self.vars;
         vars.cs.eval(&s.u, &s.v, &mut s.cs);
         vars.os.eval(&s.u, &s.v, &mut s.os);
@@ -269,7 +282,7 @@ impl PrimShader<'_> {
     }
 
     fn shade_with(&self, s: &mut Scratch, input: ShadeIn<'_>, out: ShadeOut<'_>) {
-        let n = self.globals(s, input.u, input.v);
+        let n = self.globals(s, input.u, input.v, Some((input.du, input.dv)));
         if n == 0 {
             return;
         }
@@ -301,7 +314,11 @@ impl PrimShader<'_> {
         }
     }
 
-    fn fill_spacing(&self, s: &mut Scratch, n: usize) {
+    /// `du` and `dv` of each point: the sampler's own spacing where it gives one below 1
+    /// (the shading lattice's cell, or the pieces a split point is a corner of), else the
+    /// estimate of [`Spacing`] (the root's four corners, shaded before the sampler knows
+    /// anything of the primitive, come with 1; and a displaced surface's mapping has none).
+    fn fill_spacing(&self, s: &mut Scratch, n: usize, given: Option<(&[f64], &[f64])>) {
         s.du.clear();
         s.dv.clear();
         match self.spacing {
@@ -323,6 +340,15 @@ impl PrimShader<'_> {
                 }
             }
         }
+        if let Some((du, dv)) = given {
+            for (out, given) in [(&mut s.du, du), (&mut s.dv, dv)] {
+                for (o, &g) in out.iter_mut().zip(given) {
+                    if g > 0.0 && g < 1.0 {
+                        *o = g as f32;
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -340,7 +366,7 @@ pub struct DisplacedSurface<'a> {
 impl PixelSpaceSurface for DisplacedSurface<'_> {
     fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
         let run = |s: &mut Scratch| {
-            if self.shader.globals(s, u, v) > 0 {
+            if self.shader.globals(s, u, v, None) > 0 {
                 self.shader.geometry.project(&s.cam, out);
             }
         };
@@ -378,6 +404,13 @@ struct Key {
     lights: Vec<usize>,
     displacement: usize,
     atmosphere: usize,
+    interior: usize,
+    exterior: usize,
+}
+
+/// The address of a shader request, 0 for none: what tells requests apart in a [`Key`].
+fn identity(shader: &Option<Arc<ri::Shader>>) -> usize {
+    shader.as_ref().map_or(0, |s| Arc::as_ptr(s) as usize)
 }
 
 /// A cache entry: the built shaders, and the requests they were built from, held so that
@@ -388,6 +421,8 @@ struct Entry {
     _lights: Vec<Arc<ri::Light>>,
     _displacement: Option<Arc<ri::Shader>>,
     _atmosphere: Option<Arc<ri::Shader>>,
+    _interior: Option<Arc<ri::Shader>>,
+    _exterior: Option<Arc<ri::Shader>>,
     shaders: Arc<PrimShaders>,
 }
 
@@ -441,23 +476,16 @@ impl ShaderCache {
             return s.clone();
         }
         let key = Key {
-            surface: attrs
-                .surface
-                .as_ref()
-                .map_or(0, |s| Arc::as_ptr(s) as usize),
+            surface: identity(&attrs.surface),
             lights: attrs
                 .lights
                 .iter()
                 .map(|l| Arc::as_ptr(l) as usize)
                 .collect(),
-            displacement: attrs
-                .displacement
-                .as_ref()
-                .map_or(0, |s| Arc::as_ptr(s) as usize),
-            atmosphere: attrs
-                .atmosphere
-                .as_ref()
-                .map_or(0, |s| Arc::as_ptr(s) as usize),
+            displacement: identity(&attrs.displacement),
+            atmosphere: identity(&attrs.atmosphere),
+            interior: identity(&attrs.interior),
+            exterior: identity(&attrs.exterior),
         };
         let library = &self.library;
         let shaders = self
@@ -468,11 +496,15 @@ impl ShaderCache {
                 _lights: attrs.lights.clone(),
                 _displacement: attrs.displacement.clone(),
                 _atmosphere: attrs.atmosphere.clone(),
+                _interior: attrs.interior.clone(),
+                _exterior: attrs.exterior.clone(),
                 shaders: Arc::new(PrimShaders {
                     surface: library.surface(attrs.surface.as_deref(), warn),
                     lights: library.lights(&attrs.lights, warn),
                     displacement: library.displacement(attrs.displacement.as_deref(), warn),
                     atmosphere: library.volume(attrs.atmosphere.as_deref(), warn),
+                    interior: library.volume(attrs.interior.as_deref(), warn),
+                    exterior: library.volume(attrs.exterior.as_deref(), warn),
                 }),
             })
             .shaders
