@@ -15,7 +15,8 @@
 //!     alpha = 1; }
 //! ```
 //!
-//! which is the image composited over an opaque background colour.
+//! which is the image composited over an opaque background colour. The `bgcolor` of
+//! BMRT's and Aqsis's `background.sl` is accepted too (multiplied in, as they do).
 
 use std::fmt::Debug;
 

@@ -395,3 +395,23 @@ fn the_library_builds_the_background_imager_with_its_default_white() {
     assert_eq!(image, vec![[1.0; 4]]);
     assert!(w.0.is_empty());
 }
+
+#[test]
+fn the_background_imager_takes_bmrts_bgcolor_too() {
+    let lib = ShaderLibrary::default();
+    let mut w = Warnings::default();
+    let bg = lib
+        .imager(
+            Some(&shader(
+                "background",
+                &[("color bgcolor", floats(&[0.0, 0.0, 1.0]))],
+                DMat4::IDENTITY,
+            )),
+            &mut w.sink(),
+        )
+        .unwrap();
+    let mut image = vec![[0.0, 0.0, 0.0, 0.0], [0.5, 0.0, 0.0, 0.5]];
+    shade::apply_rgba(bg.as_ref(), &mut image, 2);
+    assert_eq!(image, vec![[0.0, 0.0, 1.0, 1.0], [0.5, 0.0, 0.5, 1.0]]);
+    assert!(w.0.is_empty(), "{:?}", w.0);
+}

@@ -117,9 +117,14 @@ impl ShaderLibrary {
         let mut p = Params::new("imager", shader);
         let built: Arc<dyn ImagerShader> = match shader.name.as_str() {
             "background" => {
+                // RISpec names the colour "background"; BMRT's and Aqsis's background.sl
+                // (which scenes in the wild are written for) call it "bgcolor" and take
+                // both, multiplied: both are accepted, each defaulting to 1.
                 let d = Background::default();
+                let background = Vec3::from(p.color("background", d.background.to_array()));
+                let bgcolor = Vec3::from(p.color("bgcolor", [1.0; 3]));
                 Arc::new(Background {
-                    background: Vec3::from(p.color("background", d.background.to_array())),
+                    background: background * bgcolor,
                 })
             }
             other => {
