@@ -162,7 +162,8 @@ impl Job {
             a.flip_normals(),
             &frame.camera,
             frame.origin,
-        );
+        )
+        .with_view_margin(frame.filter.radius().0.max(frame.filter.radius().1) + 1.0);
         let (hx, hy) = frame.filter.radius();
         let opts = paps::Options {
             shading_rate: f64::from(a.shading_rate),

@@ -12,7 +12,7 @@
 //! handedness (`Attributes::flip_normals`), and a point faces the camera when that normal
 //! points against the view vector (the eye ray for perspective, +z for orthographic).
 
-use geom::{Aabb, Camera, Projection, Quadric, Surface, SurfacePoints};
+use geom::{Aabb, Camera, Cull, Frustum, Projection, Quadric, Surface, SurfacePoints};
 use glam::{DMat3, DMat4, DVec3, Vec3};
 use paps::{Bound3, PixelOut, PixelSpaceSurface, UvRect};
 use ri::Geometry;
@@ -90,6 +90,9 @@ pub struct PixelQuadric<'a> {
     perspective: bool,
     /// The crop window's first pixel, subtracted from raster x and y.
     origin: (f32, f32),
+    /// The camera-space view volume (grown by the filter's reach) that bounds are culled
+    /// against, if set ([`PixelQuadric::with_view_margin`]).
+    frustum: Option<Frustum>,
 }
 
 /// Camera-space evaluation of a batch: what a shader needs besides u and v.
@@ -124,7 +127,18 @@ impl<'a> PixelQuadric<'a> {
             flip,
             perspective: matches!(camera.projection(), Projection::Perspective { .. }),
             origin: (origin.0 as f32, origin.1 as f32),
+            frustum: None,
         }
+    }
+
+    /// Culls bounds in camera space against the view volume grown by `margin` pixels (the
+    /// filter's reach), before projecting them. Why: a piece reaching through the eye
+    /// plane has no finite projection, so its pixel-space box covers everything; the
+    /// camera-space test still throws it out when it lies beside the view volume, which
+    /// is where such pieces mostly are (a sphere around the eye, the ground under it).
+    pub fn with_view_margin(mut self, margin: f32) -> Self {
+        self.frustum = Some(self.camera.frustum(margin, margin));
+        self
     }
 
     /// Evaluates the quadric at (u, v) and carries P, N (oriented), dPdu and dPdv into
@@ -183,6 +197,11 @@ impl<'a> PixelQuadric<'a> {
         } else {
             camera
         };
+        if let Some(f) = &self.frustum
+            && f.classify(&camera) == Cull::Outside
+        {
+            return Aabb::EMPTY;
+        }
         self.camera.pixel_bound(&camera)
     }
 

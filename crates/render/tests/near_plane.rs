@@ -77,3 +77,23 @@ fn a_sphere_through_the_near_plane_shows_only_its_far_part() {
         "summed alpha {alpha} of {pixels}"
     );
 }
+
+#[test]
+fn a_big_sphere_around_an_off_centre_eye_renders_quickly() {
+    // Aqsis's Bug1023260: a sphere of radius 20 whose centre is 5 in front of the eye, with
+    // the default (tiny) near plane. The pieces reaching through the eye plane have no
+    // finite projection; they must be culled in camera space, not split to the limit.
+    let t0 = Instant::now();
+    let dir = tempfile::tempdir().unwrap();
+    let rib = "Display \"{dir}/out.exr\" \"exr\" \"rgba\"\nFormat 96 96 1\n\
+               Projection \"perspective\" \"fov\" [40]\nTranslate 0 0 5\nWorldBegin\n\
+               Sides 2\nSphere 20 -20 20 360\nWorldEnd\n";
+    let r = common::render_in(dir.path(), rib);
+    let img = r.last_image().expect("an image");
+    let alpha: f64 = (0..img.len()).map(|p| f64::from(img.rgba(p)[3])).sum();
+    assert!(
+        (alpha - 96.0 * 96.0).abs() < 0.01 * 96.0 * 96.0,
+        "alpha {alpha}"
+    );
+    assert!(t0.elapsed() < Duration::from_secs(60));
+}
