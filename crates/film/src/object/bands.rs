@@ -5,24 +5,28 @@
 //! task that walked *every* item of the send and kept those in its rows (the first
 //! version here) cost O(items × bands) and measured slower than serial. Instead:
 //!
-//! 1. **Bin.** The send's items (points, or coverage samples cut into pieces along the
-//!    grid) are split into fixed-size chunks in send order; each chunk, in parallel, lists
-//!    its items per band of rows they reach (an item reaching two bands is listed in both),
-//!    in item order: a point with its footprint, a coverage sample as its pieces.
+//! 1. **Bin.** The send's items are split into fixed-size chunks in send order; each
+//!    chunk, in parallel, lists its items per band of rows they reach (an item reaching
+//!    two bands is listed in both), in item order: a point with its classification and
+//!    footprint; a coverage sample by the rows its bounding box can reach (cutting it here
+//!    and keeping the pieces measured slower: they are many and each is 40 bytes).
 //! 2. **Splat.** Each band, in parallel, visits the chunks in order and adds each listed
-//!    item to its own rows only ([`super::splat`]).
+//!    item to its own rows only ([`super::splat`]); a coverage sample is cut along the
+//!    grid in each band that lists it, the same way each time.
 //!
 //! Every pixel belongs to exactly one band, so it sees the same additions, in the same
 //! order (chunk order, then item order: the send order), as a serial send; and every
 //! addition is computed from the same operands, because a point's footprint and filter
-//! factors and a piece's cell weights never depend on the band. The image is therefore
+//! factors, a sample's pieces and a piece's cell weights never depend on the band. The image is therefore
 //! bit-identical whatever the banding, the chunk sizes and the number of threads; these
 //! only change the speed. The stats too: counts are sums of per-item facts, and an item's
 //! "added something" flag is an OR over its bands.
 //!
 //! Small sends, a one-thread pool, or [`Banding::Serial`] take the serial path on the
 //! calling thread: one band over the whole image, items splatted as they are classified
-//! (for coverage, pieces as they are cut: no piece buffer).
+//! (for coverage, pieces as they are cut). The binned path does about a quarter more
+//! work than the serial one (the frame bench's `1t-binned` against `1t`), which is why a
+//! one-thread pool does not take it.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -38,15 +42,20 @@ use crate::clip::GridClipper;
 /// How an object image splits its sends (see the module docs). The image does not depend
 /// on the choice, only the speed does.
 ///
-/// The default is `Auto`: parallel in a pool of more than one thread for sends of a few
-/// thousand items or more, serial otherwise.
+/// The default is still `Serial`: on the 2-core development machine, shared with other
+/// work (load average 3 to 4), `Auto` has not yet measured faster. The full-frame sphere
+/// (`stipple --threads N /tmp/ff.rib`, 1920 × 1080, 18.9 M points and as many coverage
+/// samples) took a median of 14.9 s with 1 thread and 17.6 s with 2 under `Auto` (three
+/// runs each), since the binned path does about a quarter more work and a second core was
+/// rarely free. Where the cores are free, `set_banding(Banding::Auto)` is the one switch
+/// to try; the image is the same either way.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Banding {
     /// Bands (a few per thread over the rows the send reaches) when the rayon pool has
     /// more than one thread and the send is large enough; serial otherwise.
-    #[default]
     Auto,
     /// One band, on the calling thread.
+    #[default]
     Serial,
     /// At most this many bands (at least 1) over the image's rows, binned and splatted as
     /// in `Auto`, whatever the send's size and the pool's (for tests and measurements).
