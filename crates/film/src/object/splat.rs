@@ -355,3 +355,64 @@ pub(super) fn splat_piece(
     }
     (any, positive)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::filter::{FilterKind, PixelFilter};
+
+    /// The parallel coverage path lists a sample only in the bands of
+    /// [`sample_rows`]: every piece it is cut into must reach only those rows.
+    #[test]
+    fn sample_rows_hold_every_piece_row() {
+        let rect = PixelRect::new(-3, 2, 30, 25);
+        let mut clipper = GridClipper::default();
+        for (kind, w) in [
+            (FilterKind::Box, 1.0),
+            (FilterKind::Gaussian, 2.0),
+            (FilterKind::CatmullRom, 4.0),
+        ] {
+            let filter = PixelFilter::new(kind, w, w).unwrap();
+            let weights = filter.cells();
+            let cells = weights.cell_range(rect);
+            let mut checked = 0;
+            for k in 0..400 {
+                // Octagons of 0.3 to 3 px around points scattered over and past the image.
+                let (cx, cy) = ((k * 37 % 41) as f32 - 6.0, (k * 53 % 31) as f32 - 2.7);
+                let r = 0.15 + (k % 10) as f32 * 0.15;
+                let (mut xs, mut ys) = (vec![], vec![]);
+                for v in 0..COVERAGE_VERTICES {
+                    let a = v as f32 * 0.785 + k as f32 * 0.1;
+                    xs.push(cx + r * a.cos() + 0.31 * (k % 3) as f32);
+                    ys.push(cy + r * a.sin() + 0.17 * (k % 5) as f32);
+                }
+                let (z, front) = ([0.5], [true]);
+                let batch = CoverageBatch {
+                    poly_x: &xs,
+                    poly_y: &ys,
+                    z: &z,
+                    front: &front,
+                };
+                let (lo, hi) = sample_rows(weights, rect, cells, &batch, 0);
+                let mut stats = SendStats::default();
+                clip_sample(
+                    &mut clipper,
+                    weights,
+                    cells,
+                    1,
+                    &batch,
+                    0,
+                    &mut stats,
+                    |p| {
+                        let (q0, q1) = piece_rows(weights, rect, &p);
+                        if q0 <= q1 {
+                            assert!(lo <= q0 && q1 <= hi, "{} sample {k}", kind.name());
+                            checked += 1;
+                        }
+                    },
+                );
+            }
+            assert!(checked > 400, "{checked}");
+        }
+    }
+}
