@@ -180,13 +180,16 @@ impl Dice {
                 }
             }
         }
-        if ru == 2 && rv == 2 && all_finite && !self.one_sided {
-            self.cover_octagons(lat, b, st);
-            return;
-        }
-        if ru <= 2 && rv <= 2 && ru * rv > 1 {
-            self.cover_shading_cells(lat, b, st);
-            return;
+        match block(ru, rv) {
+            Some((2, 2)) if all_finite && !self.one_sided => {
+                self.cover_octagons(lat, b, st);
+                return;
+            }
+            Some(bl) => {
+                self.cover_blocks(lat, bl, b, st);
+                return;
+            }
+            None => {}
         }
         // Step 6, coverage: one sample per lattice cell, its area by the diagonals'
         // cross product (the shoelace formula of a quadrilateral), at the mean of its
@@ -289,7 +292,7 @@ impl Dice {
     /// contiguous slices a shading row at a time. Each cell's nine lattice points are a
     /// leaf's a … i, so its polygon is the octagon a h b g d i c e.
     fn cover_octagons(&self, lat: &Geo, b: &mut SentBatch, st: &mut Stats) {
-        let (mu, mv) = self.d.shading();
+        let (mu, mv) = (self.d.nu / 2, self.d.nv / 2);
         let (w, n) = (self.d.nu as usize + 1, mu as usize);
         let cv = &mut b.coverage;
         // Half the cross product of the diagonals: a quad's area (p in boundary order).
@@ -355,19 +358,20 @@ impl Dice {
         }
     }
 
-    /// Step 6, coverage, one sample per *shading* cell (for `ru, rv ≤ 2`): its polygon is
-    /// the cell's boundary through its `2 (ru + rv) ≤ 8` sampling points (a h b g d i c e
-    /// for a 2 × 2 cell, as a leaf's octagon), padded with its last vertex; its area the
-    /// sum of its sampling sub-quads' unsigned areas; its centre the mean of its four
-    /// corners; its facing its first corner's. The polygons tile the same region as the
-    /// sampling cells' quads would (they share the lattice's vertices), with a quarter of
-    /// the samples at PixelSamples 2: the object image clips and filters each sample over
-    /// the pixels it touches, and that was the adaptive sampler's largest cost over the
-    /// uniform one (whose cells are shading-sized).
-    fn cover_shading_cells(&self, lat: &Geo, b: &mut SentBatch, st: &mut Stats) {
-        let Dims { nu, ru, rv, .. } = self.d;
-        let (mu, mv) = self.d.shading();
-        let (w, ru, rv) = (nu as usize + 1, ru as usize, rv as usize);
+    /// Step 6, coverage, one sample per *block* of `bu × bv` sampling cells (see [`block`]:
+    /// a shading cell or an even part of one, `bu + bv ≤ 4`): its polygon is the block's
+    /// boundary through its `2 (bu + bv) ≤ 8` sampling points (a h b g d i c e for a
+    /// 2 × 2 block, as a leaf's octagon), padded with its last vertex; its area the sum of
+    /// its sampling sub-quads' unsigned areas; its centre the mean of its four corners; its
+    /// facing its first corner's. The polygons tile the same region as the sampling cells'
+    /// quads would (they share the lattice's vertices), with a quarter of the samples at
+    /// PixelSamples 2: the object image clips and filters each sample over the pixels it
+    /// touches, and that was the adaptive sampler's largest cost over the uniform one
+    /// (whose cells are shading-sized).
+    fn cover_blocks(&self, lat: &Geo, bl: (u32, u32), b: &mut SentBatch, st: &mut Stats) {
+        let Dims { nu, nv, .. } = self.d;
+        let (mu, mv) = (nu / bl.0, nv / bl.1);
+        let (w, ru, rv) = (nu as usize + 1, bl.0 as usize, bl.1 as usize);
         let at = |k: usize, l: usize| self.lat + l * w + k;
         let xy = |n: usize| [lat.x[n], lat.y[n]];
         let cv = &mut b.coverage;
@@ -393,8 +397,10 @@ impl Dice {
                     boundary[nb] = at(k0, l);
                     nb += 1;
                 }
-                let inner = (ru == 2 && rv == 2).then(|| at(k0 + 1, l0 + 1));
-                if !boundary[..nb].iter().chain(&inner).all(|&n| lat.finite(n)) {
+                let inner = (l0 + 1..l0 + rv).flat_map(|l| (k0 + 1..k0 + ru).map(move |k| (k, l)));
+                let finite = boundary[..nb].iter().all(|&n| lat.finite(n))
+                    && inner.into_iter().all(|(k, l)| lat.finite(at(k, l)));
+                if !finite {
                     continue;
                 }
                 let mut area = 0.0f64;
@@ -430,6 +436,24 @@ impl Dice {
     }
 }
 
+/// The blocks of sampling cells one coverage sample covers in a dice cut `ru × rv`
+/// sampling cells per shading cell: the most cells `bu × bv` with `bu` dividing `ru`, `bv`
+/// dividing `rv` (so blocks tile each shading cell) and `2 (bu + bv)` boundary points within
+/// [`POLY_VERTICES`]; `None` when that is a single cell (a quad per cell then).
+pub(crate) fn block(ru: u32, rv: u32) -> Option<(u32, u32)> {
+    let half = POLY_VERTICES as u32 / 2;
+    let mut best = None;
+    let mut most = 1;
+    for bu in (1..=ru.min(half)).filter(|b| ru.is_multiple_of(*b)) {
+        for bv in (1..=rv.min(half - bu)).filter(|b| rv.is_multiple_of(*b)) {
+            if bu * bv > most {
+                (best, most) = (Some((bu, bv)), bu * bv);
+            }
+        }
+    }
+    best
+}
+
 /// True when every value is finite (a branch-free fold the compiler vectorises).
 fn finite_all(v: &[f32]) -> bool {
     v.iter()
@@ -450,4 +474,31 @@ pub(crate) fn needs_colour(k: u32, l: u32, d: &Dims, r: &crate::UvRect, sparse: 
     owned(k, l, d.nu, d.nv, r)
         || (k == d.nu && l < d.nv && (d.ru > 1 || sparse))
         || (l == d.nv && k < d.nu && d.rv > 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::block;
+
+    /// Blocks tile the shading cell and fit the polygon's 8 vertices (2 (bu + bv) ≤ 8).
+    #[test]
+    fn blocks_tile_shading_cells_within_eight_vertices() {
+        assert_eq!(block(2, 2), Some((2, 2)));
+        assert_eq!(block(2, 1), Some((2, 1)));
+        assert_eq!(block(1, 2), Some((1, 2)));
+        assert_eq!(block(3, 2), Some((3, 1)));
+        assert_eq!(block(4, 2), Some((2, 2)));
+        assert_eq!(block(4, 4), Some((2, 2)));
+        // 3 does not divide 4: two cells along u.
+        assert_eq!(block(4, 1), Some((2, 1)));
+        assert_eq!(block(1, 1), None);
+        assert_eq!(block(5, 5), None);
+        for ru in 1..=8 {
+            for rv in 1..=8 {
+                if let Some((bu, bv)) = block(ru, rv) {
+                    assert!(ru % bu == 0 && rv % bv == 0 && bu + bv <= 4 && bu * bv > 1);
+                }
+            }
+        }
+    }
 }

@@ -84,25 +84,32 @@ pub(crate) fn push_shading(g: &mut Geo, d: Dims, r: &crate::UvRect) {
     }
 }
 
-/// Points on the boundary of the sampling lattice: its first and last rows, then the
-/// first and last columns between them.
-pub(crate) fn boundary_points(d: Dims) -> usize {
+/// Points mapped for the sampling lattice: those on its boundary (its first and last rows,
+/// then the first and last columns between them) or, with `all`, every one.
+pub(crate) fn boundary_points(d: Dims, all: bool) -> usize {
+    if all {
+        return d.lattice_points();
+    }
     2 * (d.nu as usize + 1) + 2 * (d.nv as usize - 1)
 }
 
-/// The lattice indices (row-major, rows of `nu + 1`) of the boundary, in the order
-/// [`push_boundary`] queues them.
-fn boundary(d: Dims) -> impl Iterator<Item = (u32, u32)> {
+/// The lattice indices (row-major, rows of `nu + 1`) of the boundary, or with `all` of
+/// every point, in the order [`push_boundary`] queues them.
+fn boundary(d: Dims, all: bool) -> Box<dyn Iterator<Item = (u32, u32)>> {
+    if all {
+        return Box::new((0..=d.nv).flat_map(move |l| (0..=d.nu).map(move |k| (k, l))));
+    }
     let rows = [0, d.nv]
         .into_iter()
         .flat_map(move |l| (0..=d.nu).map(move |k| (k, l)));
     let cols = (1..d.nv).flat_map(move |l| [(0, l), (d.nu, l)]);
-    rows.chain(cols)
+    Box::new(rows.chain(cols))
 }
 
-/// Queues the u-v of the dice's boundary lattice points on `g` (see [`boundary_points`]).
-pub(crate) fn push_boundary(g: &mut Geo, d: Dims, r: &crate::UvRect) {
-    for (k, l) in boundary(d) {
+/// Queues the u-v of the dice's boundary lattice points (with `all`, of all its lattice
+/// points: see `resize::needs_exact`) on `g` (see [`boundary_points`]).
+pub(crate) fn push_boundary(g: &mut Geo, d: Dims, r: &crate::UvRect, all: bool) {
+    for (k, l) in boundary(d, all) {
         g.push_uv(
             lattice_at(r.u0, r.u1, k, d.nu),
             lattice_at(r.v0, r.v1, l, d.nv),
@@ -156,10 +163,11 @@ pub(crate) fn lerp_row(row: &[f32], frac: &[f32], out: &mut Vec<f32>) {
 /// fields) to `lat`, interpolated from its shading lattice at `grid[at..]`, but for its
 /// boundary, taken mapped from `edge[edge_at..]` (queued by [`push_boundary`]): a dice's
 /// edges are shared with neighbours of other sizes, so they must lie on the surface for
-/// the T-junction cracks to stay as thin as the sampling spacing makes them.
+/// the T-junction cracks to stay as thin as the sampling spacing makes them. With `all`,
+/// `edge` holds every lattice point mapped, and the interpolated positions are replaced.
 pub(crate) fn push_lattice(
     (grid, at): (&Geo, usize),
-    (edge, edge_at): (&Geo, usize),
+    (edge, edge_at, all): (&Geo, usize, bool),
     d: Dims,
     r: &crate::UvRect,
     sc: &mut Scratch,
@@ -208,7 +216,7 @@ pub(crate) fn push_lattice(
         lat.v
             .resize(lat.v.len() + w, lattice_at(r.v0, r.v1, l, d.nv));
     }
-    for (e, (k, l)) in boundary(d).enumerate() {
+    for (e, (k, l)) in boundary(d, all).enumerate() {
         let (n, e) = (start + l as usize * w + k as usize, edge_at + e);
         lat.x[n] = edge.x[e];
         lat.y[n] = edge.y[e];
@@ -242,11 +250,12 @@ mod tests {
     /// The lattice from shading grid `g`, its boundary mapped through `f`.
     fn lattice(g: &Geo, d: Dims, r: &UvRect, f: impl Fn(f64, f64) -> [f64; 3]) -> Geo {
         let mut edge = Geo::default();
-        push_boundary(&mut edge, d, r);
-        assert_eq!(edge.len(), boundary_points(d));
+        push_boundary(&mut edge, d, r, false);
+        assert_eq!(edge.len(), boundary_points(d, false));
         fill(&mut edge, f);
         let mut lat = Geo::default();
-        push_lattice((g, 0), (&edge, 0), d, r, &mut Scratch::default(), &mut lat);
+        let sc = &mut Scratch::default();
+        push_lattice((g, 0), (&edge, 0, false), d, r, sc, &mut lat);
         lat
     }
 
@@ -326,6 +335,41 @@ mod tests {
         assert_eq!(lat.x[4] - 100.0 * 0.25, 1.0 / 8.0 * 200.0);
         // The boundary midpoints of the top and bottom rows are mapped: 100 · ¼.
         assert_eq!((lat.x[1], lat.x[7]), (25.0, 25.0));
+    }
+
+    /// With `all`, every lattice point is the surface's own: on the unit square the curved
+    /// map's interior points between shading columns, h² / 8 · 200 = 6.25 px off on the
+    /// chord, are exact.
+    #[test]
+    fn all_mapped_is_exact_inside() {
+        let d = Dims {
+            nu: 4,
+            nv: 2,
+            ru: 2,
+            rv: 2,
+        };
+        let r = UvRect {
+            u0: 0.0,
+            u1: 1.0,
+            v0: 0.0,
+            v1: 1.0,
+        };
+        let f = |u: f64, v: f64| [100.0 * u * u, v, 0.0];
+        let g = mapped(d, &r, f);
+        let mut edge = Geo::default();
+        push_boundary(&mut edge, d, &r, true);
+        assert_eq!(edge.len(), d.lattice_points());
+        assert_eq!(boundary_points(d, true), 15);
+        fill(&mut edge, f);
+        let mut lat = Geo::default();
+        let sc = &mut Scratch::default();
+        push_lattice((&g, 0), (&edge, 0, true), d, &r, sc, &mut lat);
+        // Interpolated, (k, l) = (1, 1) would be at 12.5, the surface is at 6.25.
+        assert_eq!(lat.x[6], 6.25);
+        for n in 0..lat.len() {
+            let want = f(lat.u[n], lat.v[n]);
+            assert!((f64::from(lat.x[n]) - want[0]).abs() < 1e-4, "point {n}");
+        }
     }
 
     /// Facing comes from the nearest shading column (ties to the left) and row.

@@ -55,6 +55,7 @@ mod lattice;
 pub mod measure;
 pub mod optimised;
 pub mod options;
+mod resize;
 mod root;
 mod rows;
 mod soa;

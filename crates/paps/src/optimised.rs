@@ -60,6 +60,7 @@ use crate::interface::{PixelSpaceSurface, PointShader, PointSink, SentBatch};
 use crate::lattice::{self, Dims};
 use crate::measure::{self, A, B, C, D, E, F, G, H, I};
 use crate::options::{Options, Spacings};
+use crate::resize;
 use crate::root::root;
 use crate::rows;
 use crate::soa::{Cells, Geo, Point, push_sent, reserve_coverage, reserve_points};
@@ -191,6 +192,42 @@ struct Plan<'a> {
     grid: usize,
     /// Offset of the piece's shaded points in the chunk's shading batch.
     shade: usize,
+    /// Dice only: is its whole sampling lattice mapped (see `resize::needs_exact`)?
+    exact: bool,
+    /// Dice only, when resized: its sizes should the resized shading lattice fail.
+    first: Option<Dims>,
+}
+
+fn dice_kind(d: Dims) -> Kind {
+    let Dims { nu, nv, ru, rv } = d;
+    Kind::Dice { nu, nv, ru, rv }
+}
+
+/// A dice's sizes; `None` for other kinds.
+fn dims(kind: Kind) -> Option<Dims> {
+    match kind {
+        Kind::Dice { nu, nv, ru, rv } => Some(Dims { nu, nv, ru, rv }),
+        _ => None,
+    }
+}
+
+/// Queues and maps the shading lattices of the dice among `plans`, in plan order, setting
+/// each one's offset in the batch.
+fn map_grids(plans: &mut [Plan<'_>], surface: &impl PixelSpaceSurface) -> Geo {
+    let n: usize = plans
+        .iter()
+        .filter_map(|p| dims(p.kind))
+        .map(|d| d.shading_points())
+        .sum();
+    let mut grid = Geo::with_capacity(n);
+    for p in plans.iter_mut() {
+        if let Some(d) = dims(p.kind) {
+            p.grid = grid.len();
+            lattice::push_shading(&mut grid, d, &p.cells.rect(p.k));
+        }
+    }
+    grid.map(surface);
+    grid
 }
 
 fn chunk(
@@ -215,6 +252,8 @@ fn chunk(
             lat: 0,
             grid: 0,
             shade: 0,
+            exact: false,
+            first: None,
         };
         if opts.may_be_visible(&surface.bound(r)) {
             plan.kind = Kind::NonFinite;
@@ -227,10 +266,8 @@ fn chunk(
         plans.push(plan);
     }
     mids.map(surface);
-    // Step 4; sizes of the lattices, of the shading batch and of the output.
-    let mut n_edge = 0;
-    let (mut n_lat, mut n_grid, mut n_sent, mut n_cov, mut n_children, mut n_shade) =
-        (0, 0, 0, 0, 0, 0);
+    // Step 4; sizes of the shading batch and of the output.
+    let (mut n_sent, mut n_cov, mut n_children, mut n_shade) = (0, 0, 0, 0);
     for p in plans.iter_mut() {
         if p.kind == Kind::Culled {
             continue;
@@ -247,17 +284,6 @@ fn chunk(
         let depth = (p.cells.lu[p.k], p.cells.lv[p.k]);
         p.kind = classify(&xy, depth, opts, sp);
         match p.kind {
-            Kind::Dice { nu, nv, ru, rv } => {
-                let d = Dims { nu, nv, ru, rv };
-                n_shade += d.shading_points();
-                p.lat = n_lat;
-                p.grid = n_grid;
-                n_grid += d.shading_points();
-                n_edge += lattice::boundary_points(d);
-                n_lat += d.lattice_points();
-                n_sent += d.lattice_points();
-                n_cov += (nu * nv) as usize;
-            }
             Kind::Leaf { .. } => {
                 n_sent += 4;
                 n_cov += 1;
@@ -271,13 +297,66 @@ fn chunk(
     }
     // Step 2 for the dice: only their shading lattices are mapped, in one batch; the
     // sampling lattices are interpolated from them (see `lattice` for why and how exact).
-    let mut grid = Geo::with_capacity(n_grid);
-    for p in &plans {
-        if let Kind::Dice { nu, nv, ru, rv } = p.kind {
-            lattice::push_shading(&mut grid, Dims { nu, nv, ru, rv }, &p.cells.rect(p.k));
+    // Then each dice is resized from its mapped lattice (see `resize`), and the lattices
+    // that changed are mapped again.
+    let mut grid = map_grids(&mut plans, surface);
+    let mut resized = false;
+    for p in plans.iter_mut() {
+        if let Some(d) = dims(p.kind) {
+            let q = p.grid..p.grid + d.shading_points();
+            let m = resize::Mapped {
+                x: &grid.x[q.clone()],
+                y: &grid.y[q],
+                d,
+            };
+            let (e, fallback) = resize::resize(&m, sp);
+            if e != d {
+                resized = true;
+                p.first = Some(fallback);
+                p.kind = dice_kind(e);
+            }
         }
     }
-    grid.map(surface);
+    if resized {
+        grid = map_grids(&mut plans, surface);
+        // The estimates missed where a mapped lattice breaks the bounds: back to the first.
+        let mut undone = false;
+        for p in plans.iter_mut() {
+            if let (Some(d), Some(first)) = (dims(p.kind), p.first) {
+                let q = p.grid..p.grid + d.shading_points();
+                let m = resize::Mapped {
+                    x: &grid.x[q.clone()],
+                    y: &grid.y[q],
+                    d,
+                };
+                if d.shading() != first.shading() && !resize::meets(&m, sp) {
+                    undone = true;
+                    p.kind = dice_kind(first);
+                }
+            }
+        }
+        if undone {
+            grid = map_grids(&mut plans, surface);
+        }
+    }
+    let (mut n_edge, mut n_lat, mut n_grid) = (0, 0, 0);
+    for p in plans.iter_mut() {
+        if let Some(d) = dims(p.kind) {
+            let q = p.grid..p.grid + d.shading_points();
+            p.exact = resize::needs_exact(&resize::Mapped {
+                x: &grid.x[q.clone()],
+                y: &grid.y[q],
+                d,
+            });
+            n_shade += d.shading_points();
+            p.lat = n_lat;
+            n_grid += d.shading_points();
+            n_edge += lattice::boundary_points(d, p.exact);
+            n_lat += d.lattice_points();
+            n_sent += d.lattice_points();
+            n_cov += d.nu as usize * d.nv as usize;
+        }
+    }
     // Which shading points each row shades (see `rows`: uneven rows shade sparsely).
     let mut picked = Vec::with_capacity(n_grid);
     for p in &plans {
@@ -291,8 +370,8 @@ fn chunk(
     }
     let mut edge = Geo::with_capacity(n_edge);
     for p in &plans {
-        if let Kind::Dice { nu, nv, ru, rv } = p.kind {
-            lattice::push_boundary(&mut edge, Dims { nu, nv, ru, rv }, &p.cells.rect(p.k));
+        if let Some(d) = dims(p.kind) {
+            lattice::push_boundary(&mut edge, d, &p.cells.rect(p.k), p.exact);
         }
     }
     edge.map(surface);
@@ -300,12 +379,12 @@ fn chunk(
     let mut lat = Geo::with_capacity(n_lat);
     let mut lattice_scratch = lattice::Scratch::default();
     for p in &plans {
-        if let Kind::Dice { nu, nv, ru, rv } = p.kind {
-            let d = Dims { nu, nv, ru, rv };
+        if let Some(d) = dims(p.kind) {
             let r = p.cells.rect(p.k);
             let sc = &mut lattice_scratch;
-            lattice::push_lattice((&grid, p.grid), (&edge, edge_at), d, &r, sc, &mut lat);
-            edge_at += lattice::boundary_points(d);
+            let e = (&edge, edge_at, p.exact);
+            lattice::push_lattice((&grid, p.grid), e, d, &r, sc, &mut lat);
+            edge_at += lattice::boundary_points(d, p.exact);
         }
     }
     // Sides 1: which shading points' colours reach a front-facing lattice point.

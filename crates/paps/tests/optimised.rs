@@ -200,12 +200,13 @@ fn a_surface_enormous_in_pixel_space_ends_cleanly() {
 }
 
 /// A sphere seen from its pole (both pole rows degenerate, rows ever shorter towards
-/// them), small as in a 10,000-sphere scene and large: every point sent once, the front and
-/// back coverage each the disk's area, exact colours on the sparsely shaded rows, and the
-/// oversampling.
+/// them), tiny as in a 10,000-sphere scene (radius 1.5 to 3 px) and large: every point
+/// sent once, the front and back coverage together within 2% of the analytic 2πr² (the
+/// coverage polygons follow the true silhouette: see the `resize` module), exact colours
+/// on the sparsely shaded rows, and at most 1.5 shaded points per required one.
 #[test]
 fn pole_spheres_sent_once_covered_and_not_oversampled() {
-    for (r, over_max) in [(1.76, 2.0), (6.0, 1.5), (40.0, 1.5)] {
+    for r in [1.5, 1.76, 2.0, 2.5, 3.0, 6.0, 40.0] {
         let s = PoleSphere {
             cx: 50.0,
             cy: 50.0,
@@ -219,12 +220,14 @@ fn pole_spheres_sent_once_covered_and_not_oversampled() {
         // inscribed polygons fall short of the circle by the chords' sag.
         let want = 2.0 * std::f64::consts::PI * r * r;
         let got = st.projected_area();
-        let tol = if r < 2.0 { 0.12 } else { 0.02 };
-        assert!((got / want - 1.0).abs() < tol, "r {r}: {got} vs {want}");
+        assert!((got / want - 1.0).abs() < 0.02, "r {r}: {got} vs {want}");
         assert!(rec.colour_error() < 1e-6, "r {r}: {}", rec.colour_error());
         let over = st.oversampling().unwrap();
-        eprintln!("r {r}: shaded {} oversampling {over:.3}", st.shaded);
-        assert!(over <= over_max, "r {r}: oversampling {over}");
+        eprintln!(
+            "r {r}: shaded {} oversampling {over:.3} area {got:.3} of {want:.3}",
+            st.shaded
+        );
+        assert!(over <= 1.5, "r {r}: oversampling {over}");
     }
 }
 
@@ -246,8 +249,12 @@ fn one_sided_sends_and_shades_only_what_the_front_needs() {
         cy: 50.0,
         r: 30.0,
     };
-    let surfaces: [(&str, &dyn paps::PixelSpaceSurface); 2] =
-        [("torus", &torus), ("sphere", &sphere)];
+    let tiny = PoleSphere { r: 1.76, ..sphere };
+    let surfaces: [(&str, &dyn paps::PixelSpaceSurface); 3] = [
+        ("torus", &torus),
+        ("sphere", &sphere),
+        ("tiny sphere", &tiny),
+    ];
     for (name, s) in surfaces {
         let (two_rec, two) = sides(s, false);
         let (rec, one) = sides(s, true);
