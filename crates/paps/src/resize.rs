@@ -16,14 +16,19 @@
 //! RISpec defines ShadingRate as "the area in pixels of the region a shading sample
 //! covers". Once the first shading lattice is mapped, its cells' areas and its rows' and
 //! columns' chains of chords are known. [`resize`] picks the coarser lattice `mu' × mv'`
-//! (at most the first one's size) with the fewest points `(mu' + 1)(mv' + 1)` whose cells
-//! each cover at most ShadingRate and whose edges are each at most
-//! [`EDGE_FACTOR`] · √ShadingRate, so the shading stays smooth. Both are *estimated* on
-//! the first lattice: a new cell's area as the first cells' areas it overlaps (their area
-//! spread evenly over each cell: the prefix sums, bilinear), a new edge's length as the
-//! chain of the first lattice's chords under it (lerped between the two rows or columns it
-//! lies between). The estimates are compared with [`ESTIMATE_MARGIN`] of the bounds, so the
-//! lattice actually mapped afterwards meets them (the tests check the mapped cells).
+//! (at most the first one's size, an even number of rows where the first had one) with the
+//! fewest points `(mu' + 1)(mv' + 1)` where each shading point's region — the mean area
+//! of the cells around it — is at most ShadingRate, no single cell more than
+//! [`CELL_FACTOR`] times it, and no edge longer than [`EDGE_FACTOR`] · √ShadingRate, so
+//! the shading stays smooth. (A uniform lattice in u-v cannot make a perspective sphere's
+//! cells even: its largest cell is half as large again as its mean, so a bound on every
+//! cell would keep the first lattice there.) All three are *estimated* on the first
+//! lattice: a new cell's area as the first cells' areas it overlaps (their area spread
+//! evenly over each cell: the prefix sums, bilinear), a new edge's length as the chain of
+//! the first lattice's chords under it (lerped between the two rows or columns it lies
+//! between), within [`ESTIMATE_MARGIN`] of the bounds. The resized lattice is then mapped
+//! and checked ([`meets`]); where it breaks a bound the dice falls back to its first
+//! shading lattice.
 //!
 //! ## Sampling: by the chains and the curvature
 //! The sampling intervals per shading interval are `ceil(chain / m' / sampling spacing)`,
@@ -49,8 +54,11 @@ use crate::options::Spacings;
 
 /// A shading cell's edge may reach this many shading spacings (√ShadingRate).
 pub const EDGE_FACTOR: f32 = 2.0;
+/// A single cell may cover this many times ShadingRate, where the cells around its corners
+/// are smaller (the mean around each shading point is still at most ShadingRate).
+pub const CELL_FACTOR: f32 = 1.5;
 /// Estimated areas and edges must stay within this fraction of their bounds.
-pub const ESTIMATE_MARGIN: f32 = 0.9;
+pub const ESTIMATE_MARGIN: f32 = 1.0;
 /// Sampling chords along a curve are at most this fraction of its radius of curvature R
 /// (estimated from the shading lattice's bends): the inscribed polygon of a curved
 /// silhouette then falls short of it by about `c² / 6R²` ≤ 1.2% of its area.
@@ -137,9 +145,11 @@ pub(crate) fn resize(m: &Mapped<'_>, sp: Spacings) -> (Dims, Dims) {
         ESTIMATE_MARGIN * sr,
         ESTIMATE_MARGIN * EDGE_FACTOR * sp.shading,
     );
-    let fits = |nu: usize, nv: usize| {
+    let mut cells = Vec::new();
+    let mut fits = |nu: usize, nv: usize| {
         let (su, sv) = (mu as f32 / nu as f32, mv as f32 / nv as f32);
         let s = |t: &[f32], c: usize, r: usize| bilerp(t, w, h, c as f32 * su, r as f32 * sv);
+        cells.clear();
         for r in 0..=nv {
             for c in 0..=nu {
                 if c < nu && s(&cu, c + 1, r) - s(&cu, c, r) > max_edge {
@@ -151,13 +161,11 @@ pub(crate) fn resize(m: &Mapped<'_>, sp: Spacings) -> (Dims, Dims) {
                 if c < nu && r < nv {
                     let a = s(&area, c + 1, r + 1) - s(&area, c, r + 1) - s(&area, c + 1, r)
                         + s(&area, c, r);
-                    if a > max_area {
-                        return false;
-                    }
+                    cells.push(a);
                 }
             }
         }
-        true
+        regions_fit(&cells, nu, nv, max_area)
     };
     let total = area[w * h - 1];
     let (mut best, mut cost) = ((mu, mv), (mu + 1) * (mv + 1));
@@ -235,12 +243,40 @@ fn keeps_middle(first: usize, m: usize) -> bool {
     !first.is_multiple_of(2) || m.is_multiple_of(2)
 }
 
-/// Does the mapped lattice meet the bounds [`resize`] estimated: every cell's area at most
-/// ShadingRate, every edge at most [`EDGE_FACTOR`] · √ShadingRate?
+/// Does each shading point of a `nu × nv` lattice of cell areas `cells` (row-major) cover
+/// at most `max_area`, its region being the mean of the cells around it, and no cell more
+/// than [`CELL_FACTOR`] times that?
+fn regions_fit(cells: &[f32], nu: usize, nv: usize, max_area: f32) -> bool {
+    if !cells.iter().all(|&a| le(a, CELL_FACTOR * max_area)) {
+        return false;
+    }
+    for r in 0..=nv {
+        for c in 0..=nu {
+            let (c0, c1) = (c.saturating_sub(1), c.min(nu - 1));
+            let (r0, r1) = (r.saturating_sub(1), r.min(nv - 1));
+            let (mut sum, mut n) = (0.0, 0.0);
+            for rr in r0..=r1 {
+                for cc in c0..=c1 {
+                    sum += cells[rr * nu + cc];
+                    n += 1.0;
+                }
+            }
+            if sum > max_area * n {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Does the mapped lattice meet the bounds [`resize`] estimated: every shading point's
+/// region (the mean of its cells) at most ShadingRate, every cell at most [`CELL_FACTOR`]
+/// times that, every edge at most [`EDGE_FACTOR`] · √ShadingRate?
 pub(crate) fn meets(m: &Mapped<'_>, sp: Spacings) -> bool {
     let (mu, mv) = m.d.shading();
     let (mu, mv) = (mu as usize, mv as usize);
-    let (sr, edge) = (f64::from(sp.shading).powi(2), EDGE_FACTOR * sp.shading);
+    let (sr, edge) = (sp.shading * sp.shading, EDGE_FACTOR * sp.shading);
+    let mut cells = Vec::with_capacity(mu * mv);
     for l in 0..=mv {
         for k in 0..=mu {
             if k < mu && !le(dist(m.at(k, l), m.at(k + 1, l)), edge) {
@@ -250,19 +286,12 @@ pub(crate) fn meets(m: &Mapped<'_>, sp: Spacings) -> bool {
                 return false;
             }
             if k < mu && l < mv {
-                let a = measure::quad_area(
-                    m.at(k, l),
-                    m.at(k + 1, l),
-                    m.at(k + 1, l + 1),
-                    m.at(k, l + 1),
-                );
-                if !le(a, sr) {
-                    return false;
-                }
+                let (a, b) = (m.at(k, l), m.at(k + 1, l));
+                cells.push(measure::quad_area(a, b, m.at(k + 1, l + 1), m.at(k, l + 1)) as f32);
             }
         }
     }
-    true
+    regions_fit(&cells, mu, mv, sr)
 }
 
 /// Should the dice's interior lattice points be mapped? When the interpolation's sag,
@@ -328,7 +357,8 @@ mod tests {
         }
     }
 
-    /// Every mapped cell's edges at most 2 √ShadingRate and its area at most ShadingRate.
+    /// Every mapped cell's edges at most 2 √ShadingRate and its area at most 1.5
+    /// ShadingRate, the regions of the points at most ShadingRate ([`meets`]).
     fn assert_bounds(d: Dims, f: impl Fn(f64, f64) -> [f64; 2]) {
         let (x, y) = map(d, f);
         let m = Mapped { x: &x, y: &y, d };
@@ -347,7 +377,7 @@ mod tests {
                             m.at(k + 1, l + 1),
                             m.at(k, l + 1),
                         );
-                        assert!(a <= 1.0, "cell ({k}, {l}): {a}");
+                        assert!(a <= 1.5, "cell ({k}, {l}): {a}");
                     }
                 }
             }
@@ -379,20 +409,21 @@ mod tests {
         assert!(needs_exact(&Mapped { x: &x, y: &y, d }));
     }
 
-    /// A flat, foreshortened patch 8 × 4 px given 8 × 8 cells of 0.5 px²: by hand, the
-    /// fewest points with even counts (the middle lines kept), cells ≤ 0.9 px² and edges
-    /// ≤ 1.8 px are 6 × 6 (cells 1.33 × 0.67 px = 0.89 px²: 49 points for 81). A flat map
-    /// has no sag and no bend: interpolation stands, the sampling is by length only.
+    /// A flat, foreshortened patch 7.9 × 4 px given 8 × 8 cells of 0.49 px²: by hand, the
+    /// fewest points with an even count of rows (the middle line kept), each point's
+    /// region ≤ 1 px² and edges ≤ 2 px are 4 × 8 (cells 1.975 × 0.5 px = 0.99 px²: 45
+    /// points for 81; 6 × 6 would take 49, 5 × 6 cells of 1.05 px²). A flat map has no sag
+    /// and no bend: interpolation stands, the sampling is by length only.
     #[test]
     fn a_foreshortened_patch_keeps_its_area_per_point() {
-        let f = |u: f64, v: f64| [8.0 * u, 4.0 * v];
+        let f = |u: f64, v: f64| [7.9 * u, 4.0 * v];
         let d = dims(8, 8, 2, 1);
         let (x, y) = map(d, f);
         let m = Mapped { x: &x, y: &y, d };
         let (e, _) = resize(&m, SP);
-        assert_eq!(e.shading(), (6, 6));
-        // 8 px / 6 / 0.5 → 3; 4 px / 6 / 0.5 → 2, but never fewer than the 8 it had.
-        assert_eq!((e.nu, e.nv), (18, 12));
+        assert_eq!(e.shading(), (4, 8));
+        // 7.9 px / 4 / 0.5 → 4 (as the 16 it had); 4 px / 8 / 0.5 → 1.
+        assert_eq!((e.nu, e.nv), (16, 8));
         assert_bounds(e, f);
         assert!(!needs_exact(&m));
     }
