@@ -10,7 +10,9 @@
 //! lattice is mapped, and the sampling points' 3D-pixel-space positions are interpolated
 //! bilinearly within their shading cell, exactly as their colours are. This is the REYES
 //! practice of sampling a micropolygon grid finer than it was shaded; the thesis itself maps
-//! every point, and its faithful four-way mode still does.
+//! every point, and its faithful four-way mode still does. Where the shading lattice's
+//! chords sag (`resize::needs_exact`: primitives a few pixels across), the whole lattice is
+//! mapped instead, so that the coverage cut from it follows the surface.
 //!
 //! ## Error bound
 //! Within a cell of size `h` (at most the shading spacing √ShadingRate in 2D pixel space,

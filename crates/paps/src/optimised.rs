@@ -21,6 +21,11 @@
 //!    coarse `mu × mv` grid are mapped and shaded, the others take both their colour and
 //!    their 3D-pixel-space position bilinearly from them (the `lattice` module says why,
 //!    and bounds the error: second order in the shading spacing).
+//!    Once its shading lattice is mapped, a dice is **resized** from it (the `resize`
+//!    module): its shading lattice by area (each shading point's region at most
+//!    ShadingRate, edges at most 2 √ShadingRate), its sampling lattice by its rows' true
+//!    lengths and curvature; and where the chords sag, its interior is mapped too, so its
+//!    coverage follows the true silhouette of primitives a few pixels across.
 //!
 //! 3. **Uneven rows.** A dice's lattice is sized by its longest u-line, but each row of its
 //!    shading lattice shades only the points it needs: greedily, the farthest point along
@@ -29,10 +34,11 @@
 //!    interpolated. A quadric's rows at a pole or an apex map to one point and shade only
 //!    their ends. (The private `rows` module has the rule; `ShadeIn::du` of such a point is
 //!    the u-distance to the next point shaded on its row.)
-//! 4. **Coverage per shading cell.** Where a shading cell holds at most 2 × 2 sampling
-//!    cells, it sends one coverage sample, its boundary through its sampling points (the
-//!    octagon a h b g d i c e of a leaf for 2 × 2), instead of one quad per sampling cell:
-//!    the same region, a quarter of the samples for the object image to clip and filter.
+//! 4. **Coverage per block of sampling cells.** A shading cell's sampling cells are sent
+//!    in blocks of up to 2 × 2 (or 3 × 1) that tile it, one coverage sample per block, its
+//!    boundary through its sampling points (the octagon a h b g d i c e of a leaf for
+//!    2 × 2), instead of one quad per sampling cell: the same region, a quarter of the
+//!    samples for the object image to clip and filter.
 //! 5. **Sides 1** ([`Options::one_sided`]): nothing back-facing is sent, and a dice
 //!    shades a back-facing shading point only when its colour reaches a front-facing
 //!    lattice point (through a shading cell holding one, or through its row's unshaded
@@ -310,11 +316,13 @@ fn chunk(
                 d,
             };
             let (e, fallback) = resize::resize(&m, sp);
-            if e != d {
+            // Only a new shading lattice needs mapping: with the same one, its points (and
+            // their u-v, k/n being correctly rounded) are those already mapped.
+            if e.shading() != d.shading() {
                 resized = true;
                 p.first = Some(fallback);
-                p.kind = dice_kind(e);
             }
+            p.kind = dice_kind(e);
         }
     }
     if resized {
