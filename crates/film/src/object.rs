@@ -578,6 +578,7 @@ pub(crate) fn square_overlap(c1: [f32; 2], s1: f32, c2: [f32; 2], s2: f32) -> f3
 }
 
 mod bands;
+mod merge;
 mod splat;
 
 pub use bands::Banding;

@@ -10,10 +10,14 @@ use film::{
     CoverageBatch, FilmError, Layer, ObjectImage, PixelFilter, PixelRect, PointBatch, Sides,
 };
 use geom::{Camera, Quadric};
-use paps::{Bound3, PixelOut, PixelSpaceSurface, PointSink, SentBatch, UniformGrid, UvRect};
+use paps::{
+    Bound3, PixelOut, PixelSpaceSurface, PointShader, PointSink, SentBatch, UniformGrid, UvRect,
+};
+use rayon::prelude::*;
 use ri::Attributes;
 use rib::Location;
 
+use crate::parts;
 use crate::sampler::Sampler;
 use crate::shading::{DisplacedSurface, PrimShader, PrimShaders, Spacing};
 use crate::surface::PixelQuadric;
@@ -63,6 +67,23 @@ struct ImageSink<'a> {
     image: &'a mut ObjectImage,
     error: Option<FilmError>,
     timing: &'a Timing,
+    /// The part of the primitive being sampled, when it is sampled in parts: points on
+    /// its far edges that belong to a neighbour are dropped ([`crate::parts`]).
+    part: Option<parts::GridPart>,
+    /// Points dropped so.
+    dropped: u64,
+}
+
+impl<'a> ImageSink<'a> {
+    fn new(image: &'a mut ObjectImage, timing: &'a Timing, part: Option<parts::GridPart>) -> Self {
+        ImageSink {
+            image,
+            error: None,
+            timing,
+            part,
+            dropped: 0,
+        }
+    }
 }
 
 impl PointSink for ImageSink<'_> {
@@ -73,6 +94,32 @@ impl PointSink for ImageSink<'_> {
     /// One film send for all the batches a sampler step produced, so that film can split
     /// it across threads (the image is the same as sending them one by one).
     fn receive_all(&mut self, batches: &[SentBatch]) {
+        if let Some(part) = &self.part {
+            let kept: Vec<Option<SentBatch>> = batches
+                .iter()
+                .map(|b| parts::without_neighbours_points(b, part))
+                .collect();
+            if kept.iter().any(Option::is_some) {
+                let owned: Vec<SentBatch> = batches
+                    .iter()
+                    .zip(kept)
+                    .map(|(b, k)| {
+                        let k = k.unwrap_or_else(|| b.clone());
+                        self.dropped += (b.points.len() - k.points.len()) as u64;
+                        k
+                    })
+                    .collect();
+                self.send(&owned);
+                return;
+            }
+        }
+        self.send(batches);
+    }
+}
+
+impl ImageSink<'_> {
+    /// One film send of the batches' points, then of their coverage.
+    fn send(&mut self, batches: &[SentBatch]) {
         // paps sends each leaf's boundary polygon with the vertex count film expects.
         const _: () = assert!(paps::POLY_VERTICES == film::COVERAGE_VERTICES);
         let points: Vec<PointBatch<'_>> = batches
@@ -132,11 +179,96 @@ impl<S: PixelSpaceSurface> PixelSpaceSurface for TimedSurface<'_, S> {
 }
 
 impl Job {
+    /// Samples `surface` into one object image, in `split × split` parts when `split > 1`
+    /// (see [`crate::parts`]): the parts run in parallel, in groups, and are added into
+    /// the primitive's image in grid order.
+    #[allow(clippy::too_many_arguments)]
+    fn sample_in_parts<S: PixelSpaceSurface>(
+        &self,
+        surface: &S,
+        shader: &PrimShader<'_>,
+        split: u32,
+        frame: &FrameSetup,
+        opts: &paps::Options,
+        clamp: &(dyn Fn(&Bound3) -> [f32; 4] + Sync),
+        new_image: &(dyn Fn([f32; 4]) -> Result<ObjectImage, String> + Sync),
+    ) -> Result<(ObjectImage, paps::Stats), String> {
+        let whole = UvRect {
+            u0: 0.0,
+            u1: 1.0,
+            v0: 0.0,
+            v1: 1.0,
+        };
+        if split <= 1 {
+            let mut image = new_image(clamp(&surface.bound(whole)))?;
+            let mut sink = ImageSink::new(&mut image, &frame.timing, None);
+            let stats = self.sample(surface, shader, &mut sink, opts, &frame.timing)?;
+            if let Some(e) = sink.error {
+                return Err(e.to_string());
+            }
+            return Ok((image, stats));
+        }
+        let grid = parts::grid(split);
+        // The primitive's image covers every part's box (each part's box is its own
+        // conservative bound, not always inside the whole's).
+        let boxes: Vec<[f32; 4]> = grid.iter().map(|p| clamp(&surface.bound(p.rect))).collect();
+        let mut all = clamp(&surface.bound(whole));
+        for b in &boxes {
+            all = [
+                all[0].min(b[0]),
+                all[1].min(b[1]),
+                all[2].max(b[2]),
+                all[3].max(b[3]),
+            ];
+        }
+        let mut image = new_image(all)?;
+        let mut stats = paps::Stats {
+            shading_rate: opts.shading_rate,
+            ..paps::Stats::default()
+        };
+        // Parts in flight at once: enough to keep a pool busy, few enough that their
+        // images stay a fraction of the primitive's.
+        let group = (2 * rayon::current_num_threads()).max(2);
+        let jobs: Vec<(parts::GridPart, [f32; 4])> = grid.into_iter().zip(boxes).collect();
+        for chunk in jobs.chunks(group) {
+            let done: Vec<Result<(ObjectImage, paps::Stats, u64), String>> = chunk
+                .par_iter()
+                .map(|(part, bounds)| {
+                    let sub = parts::SubSurface {
+                        inner: surface,
+                        rect: part.rect,
+                    };
+                    let sub_shader = parts::SubShader {
+                        inner: shader,
+                        rect: part.rect,
+                    };
+                    let mut img = new_image(*bounds)?;
+                    let mut sink = ImageSink::new(&mut img, &frame.timing, Some(*part));
+                    let st = self.sample(&sub, &sub_shader, &mut sink, opts, &frame.timing)?;
+                    if let Some(e) = sink.error {
+                        return Err(e.to_string());
+                    }
+                    let dropped = sink.dropped;
+                    Ok((img, st, dropped))
+                })
+                .collect();
+            for r in done {
+                let (img, st, dropped) = r?;
+                frame
+                    .timing
+                    .time(Part::Filtering, || image.absorb(&img))
+                    .map_err(|e| e.to_string())?;
+                parts::add_stats(&mut stats, &st, dropped);
+            }
+        }
+        Ok((image, stats))
+    }
+
     /// Runs this job's sampler over `surface` (its mapping timed).
     fn sample(
         &self,
         surface: &impl PixelSpaceSurface,
-        shader: &PrimShader<'_>,
+        shader: &impl PointShader,
         sink: &mut ImageSink<'_>,
         opts: &paps::Options,
         timing: &Timing,
@@ -198,27 +330,26 @@ impl Job {
                 },
             });
         }
-        // The object image covers the primitive's box, clipped to the frame grown by the
-        // filter (a box through the eye plane is unbounded: it becomes the whole frame).
+        // An object image covers a box, clipped to the frame grown by the filter (a box
+        // through the eye plane is unbounded: it becomes the whole frame).
         let (w, h) = (frame.size.0 as f32, frame.size.1 as f32);
-        let clampx = |x: f32| x.clamp(-hx - 1.0, w + hx + 1.0);
-        let clampy = |y: f32| y.clamp(-hy - 1.0, h + hy + 1.0);
-        let bounds = [
-            clampx(whole.min[0]),
-            clampy(whole.min[1]),
-            clampx(whole.max[0]),
-            clampy(whole.max[1]),
-        ];
+        let clamp = |b: &Bound3| {
+            let cx = |x: f32| x.clamp(-hx - 1.0, w + hx + 1.0);
+            let cy = |y: f32| y.clamp(-hy - 1.0, h + hy + 1.0);
+            [cx(b.min[0]), cy(b.min[1]), cx(b.max[0]), cy(b.max[1])]
+        };
         let sides = if a.sides == 1 { Sides::One } else { Sides::Two };
         let spp = (frame.pixel_samples.0 * frame.pixel_samples.1) as f32;
-        let mut image = ObjectImage::new(
-            bounds,
-            PixelRect::frame(frame.size.0, frame.size.1),
-            frame.filter.clone(),
-            sides,
-            spp,
-        )
-        .map_err(|e| e.to_string())?;
+        let new_image = |bounds: [f32; 4]| {
+            ObjectImage::new(
+                bounds,
+                PixelRect::frame(frame.size.0, frame.size.1),
+                frame.filter.clone(),
+                sides,
+                spp,
+            )
+            .map_err(|e| e.to_string())
+        };
         let spacing = match self.sampler {
             Sampler::Uniform { points } => {
                 let g = UniformGrid::with_count(points);
@@ -245,24 +376,27 @@ impl Job {
             texture_coordinates: a.texture_coordinates,
             timing: &frame.timing,
         };
-        let mut sink = ImageSink {
-            image: &mut image,
-            error: None,
-            timing: &frame.timing,
+        let whole_box = clamp(&whole);
+        // Only the default sampler is cut into parts: the four-way mode stays the thesis's
+        // (its per-loop table), and the uniform grid is the fixed baseline.
+        let split = match self.sampler {
+            Sampler::Adaptive => parts::split_for(f64::from(
+                (whole_box[2] - whole_box[0]) * (whole_box[3] - whole_box[1]),
+            )),
+            _ => 1,
         };
-        let stats = match displaced {
+        let (image, stats) = match displaced {
             Some(bound) => {
                 let displaced = DisplacedSurface {
                     shader: &shader,
                     bound,
                 };
-                self.sample(&displaced, &shader, &mut sink, &opts, &frame.timing)
+                self.sample_in_parts(&displaced, &shader, split, frame, &opts, &clamp, &new_image)
             }
-            None => self.sample(&surface, &shader, &mut sink, &opts, &frame.timing),
+            None => {
+                self.sample_in_parts(&surface, &shader, split, frame, &opts, &clamp, &new_image)
+            }
         }?;
-        if let Some(e) = sink.error {
-            return Err(e.to_string());
-        }
         Ok(Done {
             layer: frame.timing.time(Part::Filtering, || image.finalize()),
             stats,

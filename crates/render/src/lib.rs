@@ -23,6 +23,7 @@
 mod job;
 mod maketexture;
 pub mod output;
+mod parts;
 mod pipeline;
 mod renderer;
 pub mod sampler;
