@@ -243,10 +243,10 @@ impl ObjectImage {
             sides,
             samples_per_pixel,
             filter,
-            acc: vec![0.0; area * ns * ACC],
-            tally: vec![0.0; area * ns * TAL],
+            acc: written_zeros(area * ns * ACC),
+            tally: written_zeros(area * ns * TAL),
             tallied: 0,
-            cov: vec![0.0; area * ns],
+            cov: written_zeros(area * ns),
             coverage_sent: false,
             covered: false,
             clipper: GridClipper::default(),
@@ -486,6 +486,21 @@ impl ObjectImage {
             )
         })
     }
+}
+
+/// `n` zeros, written rather than allocated zeroed.
+///
+/// Why: `vec![0.0; n]` asks the allocator for zeroed memory, which for a large block is
+/// fresh pages that the kernel maps to its shared zero page until first written; the
+/// object image's first `+=` on each page then takes a copy-on-write fault whose TLB flush
+/// interrupts every other thread of the process. Measured on the 1920 × 1080 full-frame
+/// sphere with 2 threads: those flushes were 19% of all CPU time (`perf`:
+/// `smp_call_function_many_cond` under `do_wp_page`). Writing the zeros up front faults
+/// each page in once, writable, with no flush.
+fn written_zeros(n: usize) -> Vec<f32> {
+    let mut v = Vec::with_capacity(n);
+    v.resize(n, 0.0);
+    v
 }
 
 fn clamp_i32(v: f32) -> i32 {

@@ -11,9 +11,9 @@ use film::{
 };
 use geom::{Camera, Quadric};
 use paps::{
-    Bound3, PixelOut, PixelSpaceSurface, PointShader, PointSink, SentBatch, UniformGrid, UvRect,
+    Bound3, PixelOut, PixelSpaceSurface, PointShader, PointSink, SentBatch, SentPoints,
+    UniformGrid, UvRect,
 };
-use rayon::prelude::*;
 use ri::Attributes;
 use rib::Location;
 
@@ -94,46 +94,43 @@ impl PointSink for ImageSink<'_> {
     /// One film send for all the batches a sampler step produced, so that film can split
     /// it across threads (the image is the same as sending them one by one).
     fn receive_all(&mut self, batches: &[SentBatch]) {
-        if let Some(part) = &self.part {
-            let kept: Vec<Option<SentBatch>> = batches
-                .iter()
-                .map(|b| parts::without_neighbours_points(b, part))
-                .collect();
-            if kept.iter().any(Option::is_some) {
-                let owned: Vec<SentBatch> = batches
-                    .iter()
-                    .zip(kept)
-                    .map(|(b, k)| {
-                        let k = k.unwrap_or_else(|| b.clone());
-                        self.dropped += (b.points.len() - k.points.len()) as u64;
-                        k
-                    })
-                    .collect();
-                self.send(&owned);
-                return;
-            }
-        }
-        self.send(batches);
+        let points: Vec<&SentPoints> = batches.iter().map(|b| &b.points).collect();
+        let Some(part) = self.part else {
+            self.send(&points, batches);
+            return;
+        };
+        // Only point sets holding a neighbour's points are copied (without them).
+        let kept: Vec<Option<SentPoints>> = batches
+            .iter()
+            .map(|b| parts::without_neighbours_points(b, &part))
+            .collect();
+        let points: Vec<&SentPoints> = points
+            .into_iter()
+            .zip(&kept)
+            .map(|(p, k)| {
+                let k = k.as_ref().unwrap_or(p);
+                self.dropped += (p.len() - k.len()) as u64;
+                k
+            })
+            .collect();
+        self.send(&points, batches);
     }
 }
 
 impl ImageSink<'_> {
-    /// One film send of the batches' points, then of their coverage.
-    fn send(&mut self, batches: &[SentBatch]) {
+    /// One film send of the points, then of the batches' coverage.
+    fn send(&mut self, points: &[&SentPoints], batches: &[SentBatch]) {
         // paps sends each leaf's boundary polygon with the vertex count film expects.
         const _: () = assert!(paps::POLY_VERTICES == film::COVERAGE_VERTICES);
-        let points: Vec<PointBatch<'_>> = batches
+        let points: Vec<PointBatch<'_>> = points
             .iter()
-            .map(|b| {
-                let p = &b.points;
-                PointBatch {
-                    x: &p.x,
-                    y: &p.y,
-                    z: &p.z,
-                    color: [&p.colour[0], &p.colour[1], &p.colour[2]],
-                    opacity: [&p.opacity[0], &p.opacity[1], &p.opacity[2]],
-                    front: &p.front,
-                }
+            .map(|p| PointBatch {
+                x: &p.x,
+                y: &p.y,
+                z: &p.z,
+                color: [&p.colour[0], &p.colour[1], &p.colour[2]],
+                opacity: [&p.opacity[0], &p.opacity[1], &p.opacity[2]],
+                front: &p.front,
             })
             .collect();
         let coverage: Vec<CoverageBatch<'_>> = batches
@@ -221,46 +218,54 @@ impl Job {
                 all[3].max(b[3]),
             ];
         }
-        let mut image = new_image(all)?;
-        let mut stats = paps::Stats {
+        let image = new_image(all)?;
+        let stats = paps::Stats {
             shading_rate: opts.shading_rate,
             ..paps::Stats::default()
         };
-        // Parts in flight at once: enough to keep a pool busy, few enough that their
-        // images stay a fraction of the primitive's.
-        let group = (2 * rayon::current_num_threads()).max(2);
+        // Every part is a task (first in, first out, so parts finish roughly in grid
+        // order); whichever thread finishes the part that is next in grid order adds it,
+        // and any finished parts behind it, into the primitive's image. No barrier, and
+        // the additions happen in grid order whatever the schedule.
         let jobs: Vec<(parts::GridPart, [f32; 4])> = grid.into_iter().zip(boxes).collect();
-        for chunk in jobs.chunks(group) {
-            let done: Vec<Result<(ObjectImage, paps::Stats, u64), String>> = chunk
-                .par_iter()
-                .map(|(part, bounds)| {
-                    let sub = parts::SubSurface {
-                        inner: surface,
-                        rect: part.rect,
+        let merge = parts::InOrder::new((image, stats));
+        rayon::scope_fifo(|scope| {
+            for (k, (part, bounds)) in jobs.iter().enumerate() {
+                let merge = &merge;
+                scope.spawn_fifo(move |_| {
+                    let run = || -> Result<(ObjectImage, paps::Stats, u64), String> {
+                        let sub = parts::SubSurface {
+                            inner: surface,
+                            rect: part.rect,
+                        };
+                        let sub_shader = parts::SubShader {
+                            inner: shader,
+                            rect: part.rect,
+                        };
+                        let mut img = new_image(*bounds)?;
+                        let mut sink = ImageSink::new(&mut img, &frame.timing, Some(*part));
+                        let st = self.sample(&sub, &sub_shader, &mut sink, opts, &frame.timing)?;
+                        if let Some(e) = sink.error {
+                            return Err(e.to_string());
+                        }
+                        let dropped = sink.dropped;
+                        Ok((img, st, dropped))
                     };
-                    let sub_shader = parts::SubShader {
-                        inner: shader,
-                        rect: part.rect,
+                    let fold = |acc: &mut (ObjectImage, paps::Stats),
+                                (img, st, dropped): (ObjectImage, paps::Stats, u64)| {
+                        let (image, stats) = acc;
+                        frame
+                            .timing
+                            .time(Part::Filtering, || image.absorb(&img))
+                            .map_err(|e| e.to_string())?;
+                        parts::add_stats(stats, &st, dropped);
+                        Ok(())
                     };
-                    let mut img = new_image(*bounds)?;
-                    let mut sink = ImageSink::new(&mut img, &frame.timing, Some(*part));
-                    let st = self.sample(&sub, &sub_shader, &mut sink, opts, &frame.timing)?;
-                    if let Some(e) = sink.error {
-                        return Err(e.to_string());
-                    }
-                    let dropped = sink.dropped;
-                    Ok((img, st, dropped))
-                })
-                .collect();
-            for r in done {
-                let (img, st, dropped) = r?;
-                frame
-                    .timing
-                    .time(Part::Filtering, || image.absorb(&img))
-                    .map_err(|e| e.to_string())?;
-                parts::add_stats(&mut stats, &st, dropped);
+                    merge.finish(k, run(), fold);
+                });
             }
-        }
+        });
+        let (image, stats) = merge.into_inner()?;
         Ok((image, stats))
     }
 

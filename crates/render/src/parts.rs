@@ -24,8 +24,12 @@
 //! The per-loop table of `--stats` then counts every part's pieces: loop 1 has one piece
 //! per part.
 
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
 use paps::{
-    Bound3, PixelOut, PixelSpaceSurface, PointShader, SentBatch, ShadeIn, ShadeOut, UvRect,
+    Bound3, PixelOut, PixelSpaceSurface, PointShader, SentBatch, SentPoints, ShadeIn, ShadeOut,
+    UvRect,
 };
 
 /// Most parts along one direction.
@@ -134,20 +138,17 @@ impl<P: PointShader> PointShader for SubShader<'_, P> {
     }
 }
 
-/// `batch` less the points on the far edges that belong to a neighbouring part, or
-/// `None` when it has none of them (the common case: nothing is copied).
-pub(crate) fn without_neighbours_points(batch: &SentBatch, part: &GridPart) -> Option<SentBatch> {
+/// The points of `batch` less those on the far edges that belong to a neighbouring part,
+/// or `None` when it has none of them (the common case: nothing is copied).
+pub(crate) fn without_neighbours_points(batch: &SentBatch, part: &GridPart) -> Option<SentPoints> {
     let p = &batch.points;
     let theirs =
         |k: usize| (part.drop_far_u && p.u[k] >= 1.0) || (part.drop_far_v && p.v[k] >= 1.0);
     if !(0..p.len()).any(theirs) {
         return None;
     }
-    let mut kept = SentBatch {
-        points: Default::default(),
-        coverage: batch.coverage.clone(),
-    };
-    let q = &mut kept.points;
+    let mut kept = SentPoints::default();
+    let q = &mut kept;
     for k in (0..p.len()).filter(|&k| !theirs(k)) {
         q.u.push(p.u[k]);
         q.v.push(p.v[k]);
@@ -161,6 +162,64 @@ pub(crate) fn without_neighbours_points(batch: &SentBatch, part: &GridPart) -> O
         q.front.push(p.front[k]);
     }
     Some(kept)
+}
+
+/// Parts' results folded into an accumulator in grid order as they finish: a part that
+/// finishes early waits (as data, not as a thread) until the parts before it are in.
+pub(crate) struct InOrder<A, T> {
+    state: Mutex<Folding<A, T>>,
+}
+
+struct Folding<A, T> {
+    acc: A,
+    next: usize,
+    waiting: BTreeMap<usize, Result<T, String>>,
+    error: Option<String>,
+}
+
+impl<A, T> InOrder<A, T> {
+    pub(crate) fn new(acc: A) -> Self {
+        InOrder {
+            state: Mutex::new(Folding {
+                acc,
+                next: 0,
+                waiting: BTreeMap::new(),
+                error: None,
+            }),
+        }
+    }
+
+    /// Part `k` is done with `result`: folds it, and every finished part after it, into the
+    /// accumulator with `fold`, in order. The first error (a part's or a fold's) is kept.
+    pub(crate) fn finish(
+        &self,
+        k: usize,
+        result: Result<T, String>,
+        mut fold: impl FnMut(&mut A, T) -> Result<(), String>,
+    ) {
+        let mut st = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        st.waiting.insert(k, result);
+        loop {
+            let next = st.next;
+            let Some(r) = st.waiting.remove(&next) else {
+                break;
+            };
+            st.next += 1;
+            let folded = r.and_then(|t| fold(&mut st.acc, t));
+            if let Err(e) = folded {
+                st.error.get_or_insert(e);
+            }
+        }
+    }
+
+    /// The accumulator, or the first error.
+    pub(crate) fn into_inner(self) -> Result<A, String> {
+        let st = self.state.into_inner().unwrap_or_else(|e| e.into_inner());
+        match st.error {
+            Some(e) => Err(e),
+            None => Ok(st.acc),
+        }
+    }
 }
 
 /// Adds a part's statistics to the primitive's: counts and areas summed, the per-loop
@@ -219,6 +278,23 @@ mod tests {
     }
 
     #[test]
+    fn results_are_folded_in_order_whatever_order_they_finish_in() {
+        let folding = InOrder::new(Vec::new());
+        let push = |acc: &mut Vec<usize>, k: usize| {
+            acc.push(k);
+            Ok(())
+        };
+        for k in [3, 1, 0, 4, 2] {
+            folding.finish(k, Ok(k), push);
+        }
+        assert_eq!(folding.into_inner().unwrap(), [0, 1, 2, 3, 4]);
+        let folding = InOrder::new(Vec::new());
+        folding.finish(1, Ok(1), push);
+        folding.finish(0, Err("part 0 failed".into()), push);
+        assert_eq!(folding.into_inner().unwrap_err(), "part 0 failed");
+    }
+
+    #[test]
     fn points_on_a_neighbours_edge_are_dropped() {
         let mut b = SentBatch::default();
         for (u, v) in [(0.5, 0.5), (1.0, 0.25), (0.25, 1.0), (1.0, 1.0)] {
@@ -245,10 +321,10 @@ mod tests {
         };
         assert!(without_neighbours_points(&b, &part(false, false)).is_none());
         let kept = without_neighbours_points(&b, &part(true, false)).unwrap();
-        assert_eq!(kept.points.u, [0.5, 0.25]);
-        assert_eq!(kept.points.v, [0.5, 1.0]);
+        assert_eq!(kept.u, [0.5, 0.25]);
+        assert_eq!(kept.v, [0.5, 1.0]);
         let kept = without_neighbours_points(&b, &part(true, true)).unwrap();
-        assert_eq!(kept.points.u, [0.5]);
-        assert_eq!(kept.points.colour[0], [0.5]);
+        assert_eq!(kept.u, [0.5]);
+        assert_eq!(kept.colour[0], [0.5]);
     }
 }
