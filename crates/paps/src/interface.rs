@@ -85,8 +85,11 @@ pub trait PixelSpaceSurface: Sync {
     fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>);
 
     /// A conservative 3D-pixel-space bound of the patch over `rect` (thesis Step 3): it may
-    /// be loose, it must contain every point `map` gives for (u, v) in `rect`. A point
-    /// behind the eye or otherwise unmappable must make the bound cover the view volume.
+    /// be loose, it must contain every point `map` gives for (u, v) in `rect` that can be
+    /// seen. Points nearer than the near clipping plane (depth below 0, behind the eye
+    /// among them) are clipped and need only have their depth inside the bound's depth
+    /// range; a bound wholly below depth 0 culls the piece. Any other unmappable point must
+    /// make the bound cover the view volume.
     fn bound(&self, rect: UvRect) -> Bound3;
 }
 
