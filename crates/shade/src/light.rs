@@ -57,6 +57,26 @@ pub struct LightOut<'a> {
     pub cl: V3Mut<'a>,
 }
 
+/// Fills `out` for a light at one position: for each surface point `P`, `light(P)` gives
+/// the direction towards the light and the colour arriving. The loop every positional
+/// light (point, spot) shares.
+pub(crate) fn positional(
+    input: LightInput<'_>,
+    out: LightOut<'_>,
+    light: impl Fn(glam::Vec3) -> (glam::Vec3, glam::Vec3),
+) {
+    let [lx, ly, lz] = out.l;
+    let [r, g, b] = out.cl;
+    let [px, py, pz] = input.ps;
+    let points = px.iter().zip(py).zip(pz);
+    let outs = lx.iter_mut().zip(ly).zip(lz).zip(r).zip(g).zip(b);
+    for (((x, y), z), (((((lx, ly), lz), r), g), b)) in points.zip(outs) {
+        let (l, cl) = light(glam::Vec3::new(*x, *y, *z));
+        (*lx, *ly, *lz) = (l.x, l.y, l.z);
+        (*r, *g, *b) = (cl.x, cl.y, cl.z);
+    }
+}
+
 /// A light source shader, evaluated on a batch of surface points.
 pub trait LightShader: Send + Sync + Debug {
     /// Whether the light is ambient, directional or positional.

@@ -18,7 +18,7 @@
 
 use glam::{DMat4, DVec3, Vec3};
 
-use crate::light::{Emission, LightInput, LightOut, LightShader};
+use crate::light::{Emission, LightInput, LightOut, LightShader, positional};
 use crate::params::Params;
 
 fn intensity_color(p: &mut Params<'_>) -> Vec3 {
@@ -132,18 +132,12 @@ impl LightShader for PointLight {
     }
 
     fn illuminate(&self, input: LightInput<'_>, out: LightOut<'_>) {
-        let [lx, ly, lz] = out.l;
-        let [r, g, b] = out.cl;
-        let [px, py, pz] = input.ps;
-        let points = px.iter().zip(py).zip(pz);
-        let outs = lx.iter_mut().zip(ly).zip(lz).zip(r).zip(g).zip(b);
-        for (((x, y), z), (((((lx, ly), lz), r), g), b)) in points.zip(outs) {
-            let l = self.from - Vec3::new(*x, *y, *z);
+        positional(input, out, |p| {
+            let l = self.from - p;
             let d2 = l.length_squared();
             // A surface point at the light itself gets no light rather than infinity.
             let cl = if d2 > 0.0 { self.cl / d2 } else { Vec3::ZERO };
-            (*lx, *ly, *lz) = (l.x, l.y, l.z);
-            (*r, *g, *b) = (cl.x, cl.y, cl.z);
-        }
+            (l, cl)
+        });
     }
 }

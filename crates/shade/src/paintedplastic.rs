@@ -27,7 +27,7 @@ use crate::light::LightShader;
 use crate::params::Params;
 use crate::standard::{Plastic, roughness};
 use crate::surface::{SurfaceShader, checked_len, mut3, zeros3};
-use crate::texture::{Footprint, LookupOptions, Texture};
+use crate::texture::Texture;
 
 /// `paintedplastic`: plastic with `Cs · texture(texturename, s, t)` as the surface colour.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,16 +73,7 @@ impl SurfaceShader for PaintedPlastic {
             return;
         };
         let mut tint = zeros3(n);
-        let zeros = vec![0.0; n];
-        let footprint = Footprint {
-            s: input.s,
-            t: input.t,
-            dsdx: input.du,
-            dtdx: &zeros,
-            dsdy: &zeros,
-            dtdy: input.dv,
-        };
-        texture.lookup_rgb(&footprint, &LookupOptions::default(), mut3(&mut tint));
+        crate::texture::lookup_at_points(texture, input, mut3(&mut tint));
         self.plastic.shade_tinted(input, lights, Some(&tint), out);
     }
 }

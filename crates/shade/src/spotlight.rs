@@ -29,7 +29,7 @@
 
 use glam::{DMat4, DVec3, Vec3};
 
-use crate::light::{Emission, LightInput, LightOut, LightShader};
+use crate::light::{Emission, LightInput, LightOut, LightShader, positional};
 use crate::params::Params;
 
 /// The spec's `smoothstep(min, max, x)`: 0 below `min`, 1 at or above `max`, and
@@ -131,17 +131,10 @@ impl LightShader for SpotLight {
     }
 
     fn illuminate(&self, input: LightInput<'_>, out: LightOut<'_>) {
-        let [lx, ly, lz] = out.l;
-        let [r, g, b] = out.cl;
-        let [px, py, pz] = input.ps;
-        let points = px.iter().zip(py).zip(pz);
-        let outs = lx.iter_mut().zip(ly).zip(lz).zip(r).zip(g).zip(b);
-        for (((x, y), z), (((((lx, ly), lz), r), g), b)) in points.zip(outs) {
-            let towards = self.from - Vec3::new(*x, *y, *z);
-            let cl = self.cl_at(-towards);
-            (*lx, *ly, *lz) = (towards.x, towards.y, towards.z);
-            (*r, *g, *b) = (cl.x, cl.y, cl.z);
-        }
+        positional(input, out, |p| {
+            let towards = self.from - p;
+            (towards, self.cl_at(-towards))
+        });
     }
 }
 

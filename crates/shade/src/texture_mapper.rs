@@ -30,7 +30,7 @@ use std::sync::Arc;
 use crate::batch::{ShadingInput, ShadingOutput};
 use crate::light::{Illuminance, LightShader};
 use crate::surface::{SurfaceShader, checked_len, mut3, nf, view3, zeros3};
-use crate::texture::{Footprint, LookupOptions, Texture};
+use crate::texture::Texture;
 
 /// `texture_mapper`: a texture map lit like matte.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,17 +58,7 @@ impl SurfaceShader for TextureMapper {
             return;
         };
         let mut tex = zeros3(n);
-        let zeros = vec![0.0; n];
-        let footprint = Footprint {
-            s: input.s,
-            t: input.t,
-            dsdx: input.du,
-            dtdx: &zeros,
-            dsdy: &zeros,
-            dtdy: input.dv,
-        };
-        self.texture
-            .lookup_rgb(&footprint, &LookupOptions::default(), mut3(&mut tex));
+        crate::texture::lookup_at_points(&self.texture, input, mut3(&mut tex));
         let mut light = [vec![1.0; n], vec![1.0; n], vec![1.0; n]];
         if !lights.is_empty() {
             let illum = Illuminance::gather(lights, input.p);

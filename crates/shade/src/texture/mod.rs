@@ -31,6 +31,27 @@ pub type Texture = texmap::Texture;
 /// The textures of one render, loaded on first use and shared by every thread.
 pub type TextureCache = texmap::TextureSystem;
 
+/// The colour of `texture` at each point's `(s, t)`, filtered over the footprint of the
+/// point's `du` and `dv` (taken as the (s, t) steps: exact for the default `s = u`,
+/// `t = v`), into `out` (three channels of `input.len()` values). What paintedplastic
+/// and texture_mapper both look up.
+pub fn lookup_at_points(
+    texture: &Texture,
+    input: &crate::batch::ShadingInput<'_>,
+    out: [&mut [f32]; 3],
+) {
+    let zeros = vec![0.0; input.len()];
+    let footprint = Footprint {
+        s: input.s,
+        t: input.t,
+        dsdx: input.du,
+        dtdx: &zeros,
+        dsdy: &zeros,
+        dtdy: input.dv,
+    };
+    texture.lookup_rgb(&footprint, &LookupOptions::default(), out);
+}
+
 /// Reads an image file (by its signature: TIFF, PNG, OpenEXR or JPEG) as a texture,
 /// periodic in both directions, its MIP levels box-filtered. A stipple texture file
 /// (`MakeTexture`'s output) is better opened through a [`TextureCache`], which keeps its
