@@ -35,8 +35,8 @@ use paps::{
 /// Most parts along one direction.
 const MAX_SPLIT: u32 = 8;
 /// A primitive is cut until each part's share of its projected box is at most this many
-/// square pixels (256 × 512).
-const PART_AREA: f64 = 131_072.0;
+/// square pixels (512 × 512).
+const PART_AREA: f64 = 262_144.0;
 
 /// Parts along each direction for a primitive whose projected box (clipped to the frame)
 /// covers `area` square pixels: a power of two, 1 for all but large primitives.
