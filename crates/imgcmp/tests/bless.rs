@@ -107,14 +107,10 @@ fn load_round_trip(img: &Image) -> Image {
 fn missing_reference_and_size_change_are_mismatches() {
     let dir = tempfile::tempdir().unwrap();
     let blessed = dir.path().join("never-blessed.png");
-    match check_blessed(
-        &checker(8, 8, false),
-        &blessed,
-        0.1,
-        &options(dir.path(), false),
-    )
-    .unwrap()
-    {
+    let check = |img: &Image, bless: bool| {
+        check_blessed(img, &blessed, 0.1, &options(dir.path(), bless)).unwrap()
+    };
+    match check(&checker(8, 8, false), false) {
         Verdict::Mismatch {
             reason,
             mean: None,
@@ -126,21 +122,8 @@ fn missing_reference_and_size_change_are_mismatches() {
         }
         v => panic!("{v:?}"),
     }
-    check_blessed(
-        &checker(8, 8, false),
-        &blessed,
-        0.1,
-        &options(dir.path(), true),
-    )
-    .unwrap();
-    match check_blessed(
-        &checker(8, 12, false),
-        &blessed,
-        0.1,
-        &options(dir.path(), false),
-    )
-    .unwrap()
-    {
+    check(&checker(8, 8, false), true);
+    match check(&checker(8, 12, false), false) {
         Verdict::Mismatch {
             reason,
             mean: None,

@@ -48,7 +48,7 @@ use crate::error::PapsError;
 use crate::interface::{PixelSpaceSurface, PointShader, PointSink, SentBatch};
 use crate::measure::{self, A, B, C, D, E, F, G, H, I};
 use crate::options::{Options, Spacings};
-use crate::root::{ROOT_UV, root};
+use crate::root::{ROOT_UV, start};
 use crate::soa::{Geo, Point, push_sent, reserve_coverage, reserve_points};
 use crate::stats::Stats;
 
@@ -299,13 +299,9 @@ pub(crate) fn run(
     opts: &Options,
     sp: Spacings,
 ) -> Result<Stats, PapsError> {
-    let mut stats = Stats {
-        shading_rate: opts.shading_rate,
-        ..Stats::default()
-    };
-    let Some((cells, corners)) = root(surface, shader, opts, &mut stats) else {
-        stats.pieces_per_loop = vec![1, 0];
-        return Ok(stats);
+    let (mut stats, cells, corners) = match start(surface, shader, opts) {
+        Ok(started) => started,
+        Err(stats) => return Ok(stats),
     };
     // The root's corners are sent before the loop (thesis footnote 6).
     let mut first = SentBatch::default();

@@ -67,7 +67,7 @@ use crate::lattice::{self, Dims};
 use crate::measure::{self, A, B, C, D, E, F, G, H, I};
 use crate::options::{Options, Spacings};
 use crate::resize;
-use crate::root::root;
+use crate::root::start;
 use crate::rows;
 use crate::soa::{Cells, Geo, Point, push_sent, reserve_coverage, reserve_points};
 use crate::stats::Stats;
@@ -598,13 +598,9 @@ pub(crate) fn run(
     opts: &Options,
     sp: Spacings,
 ) -> Result<Stats, PapsError> {
-    let mut stats = Stats {
-        shading_rate: opts.shading_rate,
-        ..Stats::default()
-    };
-    let Some((cells, _)) = root(surface, shader, opts, &mut stats) else {
-        stats.pieces_per_loop = vec![1, 0];
-        return Ok(stats);
+    let (mut stats, cells, _) = match start(surface, shader, opts) {
+        Ok(started) => started,
+        Err(stats) => return Ok(stats),
     };
     let sizes = Sizes {
         window: opts.max_pieces.min(4 * WINDOW) / 4,

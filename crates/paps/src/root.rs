@@ -14,6 +14,28 @@ use crate::stats::Stats;
 /// The root's u-v corners in the order a b c d.
 pub(crate) const ROOT_UV: [(f64, f64); 4] = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
 
+/// The start of a run: fresh statistics, and the root culled, mapped and shaded; `Err`
+/// with the finished statistics (the thesis's table `1, 0`) when nothing of the primitive
+/// can be seen.
+#[allow(clippy::type_complexity)]
+pub(crate) fn start(
+    surface: &impl PixelSpaceSurface,
+    shader: &impl PointShader,
+    opts: &Options,
+) -> Result<(Stats, Cells, [Point; 4]), Stats> {
+    let mut stats = Stats {
+        shading_rate: opts.shading_rate,
+        ..Stats::default()
+    };
+    match root(surface, shader, opts, &mut stats) {
+        Some((cells, corners)) => Ok((stats, cells, corners)),
+        None => {
+            stats.pieces_per_loop = vec![1, 0];
+            Err(stats)
+        }
+    }
+}
+
 /// Culls, maps and shades the root. `None` when nothing of the primitive can be seen (or its
 /// corners do not map to finite points); the stats say which.
 pub(crate) fn root(

@@ -7,13 +7,7 @@ use common::{Disk, NoCull, Recorder, Square, Torus, UvShader};
 use paps::{BoxImage, Options, PapsError, SplitMode, sample};
 
 fn opts(ps: f64, frame: (u32, u32)) -> Options {
-    Options {
-        shading_rate: 1.0,
-        pixel_samples: (ps, ps),
-        frame,
-        mode: SplitMode::FourWay,
-        ..Options::default()
-    }
+    common::options(SplitMode::FourWay, ps, frame)
 }
 
 const SQUARE: Square = Square {

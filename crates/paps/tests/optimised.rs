@@ -1,6 +1,6 @@
 //! The optimised mode: exact sends by ownership, coverage, anisotropic splits, dicing and
-#![allow(clippy::needless_range_loop)] // SoA fields are indexed side by side
 //! oversampling ≤ 1.5 shaded points per required point.
+#![allow(clippy::needless_range_loop)] // SoA fields are indexed side by side
 
 mod common;
 
@@ -8,13 +8,7 @@ use common::{Disk, PoleSphere, Recorder, Square, Torus, UvShader};
 use paps::{BoxImage, Options, SplitMode, sample};
 
 fn opts(ps: f64, frame: (u32, u32)) -> Options {
-    Options {
-        shading_rate: 1.0,
-        pixel_samples: (ps, ps),
-        frame,
-        mode: SplitMode::Optimised,
-        ..Options::default()
-    }
+    common::options(SplitMode::Optimised, ps, frame)
 }
 
 /// Every sent (u, v) at most once. Diced points are not dyadic, so points are compared on

@@ -396,6 +396,16 @@ mod tests {
         );
     }
 
+    fn bicubic_mesh(nu: usize, uwrap: Wrap, nv: usize, vwrap: Wrap) -> Geometry {
+        Geometry::PatchMesh {
+            kind: PatchKind::Bicubic,
+            nu,
+            uwrap,
+            nv,
+            vwrap,
+        }
+    }
+
     #[test]
     fn patches() {
         let bic = Geometry::Patch {
@@ -403,31 +413,13 @@ mod tests {
         };
         assert_eq!(c(bic), Counts::new(1, 4, 16, 4));
         // Nonperiodic bicubic 7×4 with step 3: 2×1 patches, varying (2+1)×(1+1).
-        let pm = Geometry::PatchMesh {
-            kind: PatchKind::Bicubic,
-            nu: 7,
-            uwrap: Wrap::NonPeriodic,
-            nv: 4,
-            vwrap: Wrap::NonPeriodic,
-        };
+        let pm = bicubic_mesh(7, Wrap::NonPeriodic, 4, Wrap::NonPeriodic);
         assert_eq!(c(pm), Counts::new(2, 6, 28, 6));
         // Periodic in u with step 3, 6 points: 2 patches, 2 varying.
-        let pm = Geometry::PatchMesh {
-            kind: PatchKind::Bicubic,
-            nu: 6,
-            uwrap: Wrap::Periodic,
-            nv: 4,
-            vwrap: Wrap::NonPeriodic,
-        };
+        let pm = bicubic_mesh(6, Wrap::Periodic, 4, Wrap::NonPeriodic);
         assert_eq!(c(pm), Counts::new(2, 4, 24, 4));
         // Step 1 (B-spline): 6 nonperiodic points give 3 patches.
-        let pm = Geometry::PatchMesh {
-            kind: PatchKind::Bicubic,
-            nu: 6,
-            uwrap: Wrap::NonPeriodic,
-            nv: 4,
-            vwrap: Wrap::NonPeriodic,
-        };
+        let pm = bicubic_mesh(6, Wrap::NonPeriodic, 4, Wrap::NonPeriodic);
         let s1 = Steps { ustep: 1, vstep: 1 };
         assert_eq!(counts(&pm, s1).unwrap(), Counts::new(3, 8, 24, 8));
         assert!(

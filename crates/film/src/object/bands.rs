@@ -305,16 +305,7 @@ impl ObjectImage {
         let radius = filter.radius();
         let shift = h.trailing_zeros();
         let band_of = |row: i32| ((row - g.rect.y0) >> shift) as usize;
-        // Chunks: (batch, first point, end, index in the send of the batch's first point).
-        let mut chunks = Vec::new();
-        let mut base = 0;
-        for (bi, b) in batches.iter().enumerate() {
-            let len = b.x.len();
-            for s in (0..len).step_by(POINT_CHUNK) {
-                chunks.push((bi, s, (s + POINT_CHUNK).min(len), base));
-            }
-            base += len;
-        }
+        let chunks = chunks_of(batches.iter().map(|b| b.x.len()), POINT_CHUNK);
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.prepare(chunks.len(), n);
         let Scratch {
@@ -439,15 +430,7 @@ impl ObjectImage {
         let cells = weights.cell_range(g.rect);
         let shift = h.trailing_zeros();
         let band_of = |row: i32| ((row - g.rect.y0) >> shift) as usize;
-        let mut chunks = Vec::new();
-        let mut base = 0;
-        for b in batches {
-            let len = b.z.len();
-            for s in (0..len).step_by(SAMPLE_CHUNK) {
-                chunks.push((b, s, (s + SAMPLE_CHUNK).min(len), base));
-            }
-            base += len;
-        }
+        let chunks = chunks_of(batches.iter().map(|b| b.z.len()), SAMPLE_CHUNK);
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.prepare(chunks.len(), n);
         let Scratch {
@@ -459,7 +442,8 @@ impl ObjectImage {
         let chunk_stats: Vec<SendStats> = binned
             .par_iter_mut()
             .zip(&chunks)
-            .map(|(bins, &(batch, s, e, _))| {
+            .map(|(bins, &(bi, s, e, _))| {
+                let batch = &batches[bi];
                 let mut stats = SendStats::default();
                 bins.reset();
                 for k in s..e {
@@ -490,7 +474,8 @@ impl ObjectImage {
                 let mut clipper = GridClipper::default();
                 let mut ignored = SendStats::default();
                 let mut positive = false;
-                for (&(batch, s, _, base), bins) in chunks.iter().zip(binned) {
+                for (&(bi, s, _, base), bins) in chunks.iter().zip(binned) {
+                    let batch = &batches[bi];
                     for &k in bins.band(b) {
                         let k = s + k as usize;
                         let mut any = false;
@@ -534,6 +519,20 @@ fn pow2_rows(rows: i64) -> i32 {
 /// How many flags are set.
 fn count(flags: &[AtomicBool]) -> u64 {
     flags.iter().filter(|f| f.load(Ordering::Relaxed)).count() as u64
+}
+
+/// A send's items cut into chunks of `chunk` in send order, given the batches' lengths:
+/// `(batch, first item, end, index in the send of the batch's first item)` each.
+fn chunks_of(lens: impl Iterator<Item = usize>, chunk: usize) -> Vec<(usize, usize, usize, usize)> {
+    let mut chunks = Vec::new();
+    let mut base = 0;
+    for (bi, len) in lens.enumerate() {
+        for s in (0..len).step_by(chunk) {
+            chunks.push((bi, s, (s + chunk).min(len), base));
+        }
+        base += len;
+    }
+    chunks
 }
 
 /// What parallel sends keep from one send to the next: the chunks' lists and the items'

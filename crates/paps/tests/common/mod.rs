@@ -5,9 +5,20 @@
 use std::f64::consts::PI;
 
 use paps::{
-    Bound3, PixelOut, PixelSpaceSurface, PointShader, PointSink, SentBatch, ShadeIn, ShadeOut,
-    UvRect,
+    Bound3, Options, PixelOut, PixelSpaceSurface, PointShader, PointSink, SentBatch, ShadeIn,
+    ShadeOut, SplitMode, UvRect,
 };
+
+/// Options for `mode` at ShadingRate 1, PixelSamples `ps × ps`, over a `frame`.
+pub fn options(mode: SplitMode, ps: f64, frame: (u32, u32)) -> Options {
+    Options {
+        shading_rate: 1.0,
+        pixel_samples: (ps, ps),
+        frame,
+        mode,
+        ..Options::default()
+    }
+}
 
 /// The square [x0, x0 + size]² at depth 0.5, u along x, v along y.
 #[derive(Debug, Clone, Copy)]
