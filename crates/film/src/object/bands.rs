@@ -313,34 +313,26 @@ impl ObjectImage {
         } = &mut scratch;
         let binned = &mut point_bins[..chunks.len()];
         // 1. Bin.
-        let chunk_stats: Vec<SendStats> = binned
-            .par_iter_mut()
-            .zip(&chunks)
-            .map(|(bins, &(bi, s, e, _))| {
-                let batch = &batches[bi];
-                let mut stats = SendStats::default();
-                bins.reset();
-                for k in s..e {
-                    match classify(&g, radius, batch, k) {
-                        Class::OutsideVolume => stats.outside_volume += 1,
-                        Class::Culled => stats.culled_back += 1,
-                        Class::Point {
-                            reach,
-                            outside_bounds,
-                        } => {
-                            stats.outside_bounds += u64::from(outside_bounds);
-                            let (lo, hi) = reach.rows();
-                            if lo < hi {
-                                stats.tallied += u64::from(reach.owns());
-                                bins.push(((k - s) as u32, reach), band_of(lo), band_of(hi - 1));
-                            }
+        let chunk_stats = bin_chunks(binned, &chunks, |bins, bi, s, e, stats| {
+            let batch = &batches[bi];
+            for k in s..e {
+                match classify(&g, radius, batch, k) {
+                    Class::OutsideVolume => stats.outside_volume += 1,
+                    Class::Culled => stats.culled_back += 1,
+                    Class::Point {
+                        reach,
+                        outside_bounds,
+                    } => {
+                        stats.outside_bounds += u64::from(outside_bounds);
+                        let (lo, hi) = reach.rows();
+                        if lo < hi {
+                            stats.tallied += u64::from(reach.owns());
+                            bins.push(((k - s) as u32, reach), band_of(lo), band_of(hi - 1));
                         }
                     }
                 }
-                bins.finish();
-                stats
-            })
-            .collect();
+            }
+        });
         // 2. Splat, band by band.
         let (binned, splatted) = (&*binned, &*flags);
         let work: Vec<(usize, Band<'_>)> = self
@@ -439,25 +431,17 @@ impl ObjectImage {
         let binned = &mut sample_bins[..chunks.len()];
         // 1. Bin the samples by the rows their bounding boxes reach (cutting them here and
         //    keeping the pieces measured slower: the pieces are many and large).
-        let chunk_stats: Vec<SendStats> = binned
-            .par_iter_mut()
-            .zip(&chunks)
-            .map(|(bins, &(bi, s, e, _))| {
-                let batch = &batches[bi];
-                let mut stats = SendStats::default();
-                bins.reset();
-                for k in s..e {
-                    if sample_side(g.ns, batch, k, &mut stats).is_some() {
-                        let (q0, q1) = sample_rows(weights, g.rect, cells, batch, k);
-                        if q0 <= q1 {
-                            bins.push((k - s) as u32, band_of(q0), band_of(q1));
-                        }
+        let chunk_stats = bin_chunks(binned, &chunks, |bins, bi, s, e, stats| {
+            let batch = &batches[bi];
+            for k in s..e {
+                if sample_side(g.ns, batch, k, stats).is_some() {
+                    let (q0, q1) = sample_rows(weights, g.rect, cells, batch, k);
+                    if q0 <= q1 {
+                        bins.push((k - s) as u32, band_of(q0), band_of(q1));
                     }
                 }
-                bins.finish();
-                stats
-            })
-            .collect();
+            }
+        });
         // 2. Cut and splat, band by band: a sample listed in two bands is cut in both, the
         //    same way, and each band adds the pieces' shares to its own rows.
         let (binned, splatted) = (&*binned, &*flags);
@@ -519,6 +503,26 @@ fn pow2_rows(rows: i64) -> i32 {
 /// How many flags are set.
 fn count(flags: &[AtomicBool]) -> u64 {
     flags.iter().filter(|f| f.load(Ordering::Relaxed)).count() as u64
+}
+
+/// Phase 1 of a parallel send: each chunk, in parallel, lists its items per band with
+/// `bin(bins, batch, first, end, stats)`; returns each chunk's stats, in chunk order.
+fn bin_chunks<T: Copy + Send>(
+    binned: &mut [Bins<T>],
+    chunks: &[(usize, usize, usize, usize)],
+    bin: impl Fn(&mut Bins<T>, usize, usize, usize, &mut SendStats) + Sync,
+) -> Vec<SendStats> {
+    binned
+        .par_iter_mut()
+        .zip(chunks)
+        .map(|(bins, &(bi, s, e, _))| {
+            let mut stats = SendStats::default();
+            bins.reset();
+            bin(bins, bi, s, e, &mut stats);
+            bins.finish();
+            stats
+        })
+        .collect()
 }
 
 /// A send's items cut into chunks of `chunk` in send order, given the batches' lengths:
