@@ -229,6 +229,13 @@ pub(crate) fn push_lattice(
 
 #[cfg(test)]
 mod tests {
+    /// The unit square.
+    const UNIT: UvRect = UvRect {
+        u0: 0.0,
+        u1: 1.0,
+        v0: 0.0,
+        v1: 1.0,
+    };
     use super::*;
     use crate::UvRect;
 
@@ -323,12 +330,7 @@ mod tests {
             ru: 2,
             rv: 2,
         };
-        let r = UvRect {
-            u0: 0.0,
-            u1: 1.0,
-            v0: 0.0,
-            v1: 1.0,
-        };
+        let r = UNIT;
         let f = |u: f64, v: f64| [100.0 * u * u, v, 0.0];
         let g = mapped(d, &r, f);
         let lat = lattice(&g, d, &r, f);
@@ -350,12 +352,7 @@ mod tests {
             ru: 2,
             rv: 2,
         };
-        let r = UvRect {
-            u0: 0.0,
-            u1: 1.0,
-            v0: 0.0,
-            v1: 1.0,
-        };
+        let r = UNIT;
         let f = |u: f64, v: f64| [100.0 * u * u, v, 0.0];
         let g = mapped(d, &r, f);
         let mut edge = Geo::default();

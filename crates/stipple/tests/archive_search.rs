@@ -2,19 +2,12 @@
 //! is looked for beside the including file, then on the archive search path, whose default
 //! is the directory the renderer runs in (the conformance scenes rely on this).
 
+mod common;
+
 use std::fs;
-use std::process::Command;
 
 fn check_in(dir: &std::path::Path, file: &str) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_stipple"))
-        .args(["--check", file])
-        .current_dir(dir)
-        .output()
-        .expect("the stipple binary runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::stipple_in(dir, &["--check", file])
 }
 
 #[test]

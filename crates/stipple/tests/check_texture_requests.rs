@@ -1,20 +1,12 @@
 //! `--check` validates texture-making requests without making the maps: a well-formed
 //! MakeTexture is clean, a malformed one is an error with its place.
 
-use std::process::Command;
+mod common;
 
 fn check(rib: &str) -> (bool, String) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("t.rib"), rib).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_stipple"))
-        .args(["--check", "t.rib"])
-        .current_dir(dir.path())
-        .output()
-        .expect("the stipple binary runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::stipple_in(dir.path(), &["--check", "t.rib"])
 }
 
 #[test]

@@ -2,8 +2,9 @@
 //! file is made (a MIP pyramid down to 1 × 1, its first level the picture), bad arguments
 //! are errors that say why, and a scene that makes a map and then uses it shows the map.
 
+mod common;
+
 use std::path::Path;
-use std::process::Command;
 
 /// A 4 × 2 RGB 8-bit TIFF: the left half red, the right half blue.
 fn write_picture(path: &Path) {
@@ -20,15 +21,7 @@ fn write_picture(path: &Path) {
 }
 
 fn stipple(dir: &Path, args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_stipple"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the stipple binary runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::stipple_in(dir, args)
 }
 
 #[test]
