@@ -14,21 +14,10 @@ use common::{Disk, UvShader};
 use criterion::{Criterion, criterion_group, criterion_main};
 use paps::{BoxImage, Options, SplitMode, UniformGrid, sample, sample_uniform};
 
-const DISK: Disk = Disk {
-    cx: 250.0,
-    cy: 250.0,
-    r: 200.0,
-    power: 1,
-};
+const DISK: Disk = common::BENCH_DISK;
 
 fn opts(mode: SplitMode) -> Options {
-    Options {
-        shading_rate: 1.0,
-        pixel_samples: (2.0, 2.0),
-        frame: (500, 500),
-        mode,
-        ..Options::default()
-    }
+    common::options(mode, 2.0, (500, 500))
 }
 
 fn pool(threads: usize) -> rayon::ThreadPool {

@@ -17,21 +17,10 @@ use std::time::Instant;
 use common::{Disk, UvShader};
 use paps::{BoxImage, Options, SplitMode, Stats, UniformGrid, sample, sample_uniform};
 
-const DISK: Disk = Disk {
-    cx: 250.0,
-    cy: 250.0,
-    r: 200.0,
-    power: 1,
-};
+const DISK: Disk = common::BENCH_DISK;
 
 fn opts(mode: SplitMode) -> Options {
-    Options {
-        shading_rate: 1.0,
-        pixel_samples: (2.0, 2.0),
-        frame: (500, 500),
-        mode,
-        ..Options::default()
-    }
+    common::options(mode, 2.0, (500, 500))
 }
 
 /// User + system CPU seconds of this process, from /proc/self/stat (Linux; 0 elsewhere).

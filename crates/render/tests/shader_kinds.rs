@@ -5,6 +5,8 @@
 //! (25.6 pixels per unit), a box filter, so a disk of radius r units covers π (25.6 r)²
 //! pixels of summed alpha.
 
+mod common;
+
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -30,17 +32,7 @@ fn write_white(path: &Path) {
 fn render_with_notices(body: &str) -> (film::FloatImage, Vec<render::Notice>) {
     let dir = tempfile::tempdir().unwrap();
     write_white(&dir.path().join("white.tif"));
-    let rib = format!("{HEADER}WorldBegin\n{body}WorldEnd\n")
-        .replace("{dir}", &dir.path().display().to_string());
-    let path = dir.path().join("scene.rib");
-    std::fs::write(&path, rib).unwrap();
-    let mut ctx = ri::Context::new(render::Renderer::new(render::RenderConfig::default()));
-    assert!(ctx.read_rib(&path));
-    ctx.finish();
-    let mut r = ctx.into_sink();
-    let notices = r.take_notices();
-    assert!(notices.iter().all(|n| !n.error), "{notices:?}");
-    (r.last_image().expect("an image").clone(), notices)
+    common::render_file(dir.path(), &format!("{HEADER}WorldBegin\n{body}WorldEnd\n"))
 }
 
 fn render(body: &str) -> film::FloatImage {

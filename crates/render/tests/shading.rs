@@ -8,10 +8,12 @@
 //! and the unit sphere or disk at z = 5 covers r = √(x² + y²) < 1. Colours are compared
 //! un-premultiplied (colour / α), so the comparisons do not depend on coverage.
 
+mod common;
+
 use std::path::Path;
 
 use film::FloatImage;
-use render::{Notice, RenderConfig, Renderer};
+use render::Notice;
 
 const PX_PER_UNIT: f64 = 25.6;
 
@@ -24,25 +26,9 @@ PixelSamples 2 2
 Hider "zbuffer"
 "#;
 
-/// Writes `body` (after [`HEADER`]) to `dir/scene.rib`, renders it from that file, and
-/// returns the image and every notice; panics on a scene or render error.
+/// Renders `body` (after [`HEADER`]) from `dir/scene.rib`: the image and every notice.
 fn render_file(dir: &Path, body: &str) -> (FloatImage, Vec<Notice>) {
-    let text = format!("{HEADER}{body}").replace("{dir}", &dir.display().to_string());
-    let path = dir.join("scene.rib");
-    std::fs::write(&path, text).unwrap();
-    let mut ctx = ri::Context::new(Renderer::new(RenderConfig::default()));
-    assert!(ctx.read_rib(&path));
-    ctx.finish();
-    let errors: Vec<String> = ctx
-        .diagnostics()
-        .errors()
-        .map(|d| format!("{d:?}"))
-        .collect();
-    assert!(errors.is_empty(), "scene errors: {errors:?}");
-    let mut r = ctx.into_sink();
-    let notices = r.take_notices();
-    assert!(notices.iter().all(|n| !n.error), "{notices:?}");
-    (r.last_image().expect("an image").clone(), notices)
+    common::render_file(dir, &format!("{HEADER}{body}"))
 }
 
 fn render(body: &str) -> (FloatImage, Vec<Notice>) {

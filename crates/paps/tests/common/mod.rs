@@ -9,6 +9,15 @@ use paps::{
     ShadeOut, SplitMode, UvRect,
 };
 
+/// The benchmark's and the profiling example's scene: a radial disk of radius 200 pixels
+/// in a 500 × 500 frame (with [`options`] at PixelSamples 2 2).
+pub const BENCH_DISK: Disk = Disk {
+    cx: 250.0,
+    cy: 250.0,
+    r: 200.0,
+    power: 1,
+};
+
 /// Options for `mode` at ShadingRate 1, PixelSamples `ps × ps`, over a `frame`.
 pub fn options(mode: SplitMode, ps: f64, frame: (u32, u32)) -> Options {
     Options {

@@ -6,15 +6,11 @@ use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
 use film::FloatImage;
-use render::{RenderConfig, Renderer};
+use render::{Notice, RenderConfig, Renderer};
 
-/// Renders `rib` with its displays written under `dir` (the RIB names files relative to
-/// it through `{dir}`), returning the renderer; panics on a scene error.
-pub fn render_in(dir: &Path, rib: &str) -> Renderer {
-    let text = rib.replace("{dir}", &dir.display().to_string());
-    let reader = rib::Reader::new(Cursor::new(text.into_bytes()), "test.rib");
-    let mut ctx = ri::Context::new(Renderer::new(RenderConfig::default()));
-    ctx.read_items(reader, None);
+/// Finishes a context, panicking on any scene or renderer error; the renderer and its
+/// notices (warnings).
+fn finished(mut ctx: ri::Context<Renderer>) -> (Renderer, Vec<Notice>) {
     ctx.finish();
     let errors: Vec<String> = ctx
         .diagnostics()
@@ -28,7 +24,29 @@ pub fn render_in(dir: &Path, rib: &str) -> Renderer {
         notices.iter().all(|n| !n.error),
         "renderer errors: {notices:?}"
     );
-    r
+    (r, notices)
+}
+
+/// Renders `rib` with its displays written under `dir` (the RIB names files relative to
+/// it through `{dir}`), returning the renderer; panics on a scene error.
+pub fn render_in(dir: &Path, rib: &str) -> Renderer {
+    let text = rib.replace("{dir}", &dir.display().to_string());
+    let reader = rib::Reader::new(Cursor::new(text.into_bytes()), "test.rib");
+    let mut ctx = ri::Context::new(Renderer::new(RenderConfig::default()));
+    ctx.read_items(reader, None);
+    finished(ctx).0
+}
+
+/// Writes `rib` to `dir/scene.rib` (`{dir}` standing for `dir`) and renders it from that
+/// file, so that textures are looked for beside it: the image and the warnings; panics on
+/// a scene or renderer error.
+pub fn render_file(dir: &Path, rib: &str) -> (FloatImage, Vec<Notice>) {
+    let path = dir.join("scene.rib");
+    std::fs::write(&path, rib.replace("{dir}", &dir.display().to_string())).unwrap();
+    let mut ctx = ri::Context::new(Renderer::new(RenderConfig::default()));
+    assert!(ctx.read_rib(&path), "{} could not be read", path.display());
+    let (r, notices) = finished(ctx);
+    (r.last_image().expect("an image").clone(), notices)
 }
 
 /// Renders `rib` (which should write to `{dir}`) and returns its float image.
