@@ -60,6 +60,20 @@ fn sum(v: &[usize]) -> Result<usize, String> {
         .ok_or_else(|| "counts overflow".to_owned())
 }
 
+/// A mesh of faces with `nvertices[f]` corners each, indexing `vertices`: one uniform
+/// value per face, one varying and vertex value per point, one facevarying per corner.
+fn mesh_counts(nvertices: &[usize], vertices: &[usize]) -> Result<Counts, String> {
+    let fv = sum(nvertices)?;
+    if fv != vertices.len() {
+        return Err(format!(
+            "nvertices sum to {fv} but vertices has {} indices",
+            vertices.len()
+        ));
+    }
+    let v = max_index_plus_one(vertices);
+    Ok(Counts::new(nvertices.len(), v, v, fv))
+}
+
 fn max_index_plus_one(v: &[usize]) -> usize {
     v.iter().max().map_or(0, |m| m + 1)
 }
@@ -144,17 +158,7 @@ pub fn counts(geom: &Geometry, steps: Steps) -> Result<Counts, String> {
         Geometry::PointsPolygons {
             nvertices,
             vertices,
-        } => {
-            let fv = sum(nvertices)?;
-            if fv != vertices.len() {
-                return Err(format!(
-                    "nvertices sum to {fv} but vertices has {} indices",
-                    vertices.len()
-                ));
-            }
-            let v = max_index_plus_one(vertices);
-            Counts::new(nvertices.len(), v, v, fv)
-        }
+        } => mesh_counts(nvertices, vertices)?,
         Geometry::PointsGeneralPolygons {
             nloops,
             nvertices,
@@ -240,17 +244,7 @@ pub fn counts(geom: &Geometry, steps: Steps) -> Result<Counts, String> {
             nvertices,
             vertices,
             ..
-        } => {
-            let fv = sum(nvertices)?;
-            if fv != vertices.len() {
-                return Err(format!(
-                    "nvertices sum to {fv} but vertices has {} indices",
-                    vertices.len()
-                ));
-            }
-            let v = max_index_plus_one(vertices);
-            Counts::new(nvertices.len(), v, v, fv)
-        }
+        } => mesh_counts(nvertices, vertices)?,
         Geometry::Points { npoints } => Counts::new(1, *npoints, *npoints, *npoints),
         Geometry::Curves {
             kind,
