@@ -78,7 +78,7 @@ fn square_table_and_image_with_two_pixel_samples() {
 /// Counts every sent u-v point as exact dyadic integers: each exactly once.
 fn assert_each_once(rec: &Recorder) -> usize {
     let scale = f64::from(1u32 << 31);
-    let mut keys: Vec<(u64, u64)> = rec
+    let keys: Vec<(u64, u64)> = rec
         .uv()
         .into_iter()
         .map(|(u, v)| {
@@ -87,16 +87,7 @@ fn assert_each_once(rec: &Recorder) -> usize {
             (a as u64, b as u64)
         })
         .collect();
-    let n = keys.len();
-    keys.sort_unstable();
-    keys.dedup();
-    assert_eq!(
-        keys.len(),
-        n,
-        "{} u-v points were sent twice",
-        n - keys.len()
-    );
-    n
+    common::assert_distinct(keys)
 }
 
 #[test]

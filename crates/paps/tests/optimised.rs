@@ -15,21 +15,12 @@ fn opts(ps: f64, frame: (u32, u32)) -> Options {
 /// a 2^-36 grid: far finer than any lattice spacing, far coarser than rounding error.
 fn assert_each_once(rec: &Recorder) -> usize {
     let scale = 2f64.powi(36);
-    let mut keys: Vec<(i64, i64)> = rec
+    let keys: Vec<(i64, i64)> = rec
         .uv()
         .into_iter()
         .map(|(u, v)| ((u * scale).round() as i64, (v * scale).round() as i64))
         .collect();
-    let n = keys.len();
-    keys.sort_unstable();
-    keys.dedup();
-    assert_eq!(
-        keys.len(),
-        n,
-        "{} u-v points were sent twice",
-        n - keys.len()
-    );
-    n
+    common::assert_distinct(keys)
 }
 
 /// The 64-pixel square at ShadingRate 1, PixelSamples 2: the root (64 shading spacings a

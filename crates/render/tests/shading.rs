@@ -26,6 +26,14 @@ PixelSamples 2 2
 Hider "zbuffer"
 "#;
 
+/// The unit disk at z = 5 under texture_mapper with the map "quads", unlit.
+const QUADS_DISK: &str = r#"WorldBegin
+  Surface "texture_mapper" "mapname" "quads"
+  Translate 0 0 5
+  Disk 0 1 360
+WorldEnd
+"#;
+
 /// Renders `body` (after [`HEADER`]) from `dir/scene.rib`: the image and every notice.
 fn render_file(dir: &Path, body: &str) -> (FloatImage, Vec<Notice>) {
     common::render_file(dir, &format!("{HEADER}{body}"))
@@ -172,15 +180,7 @@ fn texture_mapper_puts_each_quadrant_of_the_map_on_the_disk() {
     // found beside the RIB as "quads" + ".tif"; no light: texture_mapper shows it unlit.
     let dir = tempfile::tempdir().unwrap();
     write_quadrants(&dir.path().join("quads.tif"));
-    let (img, notices) = render_file(
-        dir.path(),
-        r#"WorldBegin
-  Surface "texture_mapper" "mapname" "quads"
-  Translate 0 0 5
-  Disk 0 1 360
-WorldEnd
-"#,
-    );
+    let (img, notices) = render_file(dir.path(), QUADS_DISK);
     assert!(notices.is_empty(), "{notices:?}");
     check_quadrants(&img);
 }
@@ -192,13 +192,7 @@ fn textures_are_also_found_on_the_texture_searchpath() {
     write_quadrants(&dir.path().join("maps/quads.tif"));
     let (img, notices) = render_file(
         dir.path(),
-        r#"Option "searchpath" "texture" ["{dir}/maps"]
-WorldBegin
-  Surface "texture_mapper" "mapname" "quads"
-  Translate 0 0 5
-  Disk 0 1 360
-WorldEnd
-"#,
+        &format!("Option \"searchpath\" \"texture\" [\"{{dir}}/maps\"]\n{QUADS_DISK}"),
     );
     assert!(notices.is_empty(), "{notices:?}");
     check_quadrants(&img);

@@ -18,6 +18,21 @@ pub const BENCH_DISK: Disk = Disk {
     power: 1,
 };
 
+/// Asserts that no key occurs twice (no u-v point was sent twice); returns how many there
+/// are.
+pub fn assert_distinct<K: Ord>(mut keys: Vec<K>) -> usize {
+    let n = keys.len();
+    keys.sort_unstable();
+    keys.dedup();
+    assert_eq!(
+        keys.len(),
+        n,
+        "{} u-v points were sent twice",
+        n - keys.len()
+    );
+    n
+}
+
 /// Options for `mode` at ShadingRate 1, PixelSamples `ps × ps`, over a `frame`.
 pub fn options(mode: SplitMode, ps: f64, frame: (u32, u32)) -> Options {
     Options {
