@@ -6,14 +6,14 @@ mod common;
 
 use std::sync::Arc;
 
-use common::{Warnings, close, floats, light, shader};
+use common::{Warnings, close, distant, floats, light, run, shader};
 use glam::{DMat4, DVec3, Mat3, Vec3};
 use rib::Value;
 use shade::metal::{Metal, ShinyMetal};
 use shade::paintedplastic::PaintedPlastic;
 use shade::spotlight::smoothstep;
 use shade::standard::Plastic;
-use shade::{LightShader, OutputBuffer, ShaderLibrary, ShadingBatch, SurfaceShader, Texture};
+use shade::{LightShader, ShaderLibrary, ShadingBatch, SurfaceShader, Texture};
 
 const SQRT3_2: f32 = 0.866_025_4;
 
@@ -25,24 +25,6 @@ fn one_point(cs: [f32; 3]) -> ShadingBatch {
         c[0] = v;
     }
     b
-}
-
-fn run(s: &dyn SurfaceShader, b: &ShadingBatch, lights: &[Arc<dyn LightShader>]) -> OutputBuffer {
-    let mut out = OutputBuffer::new(b.len());
-    shade::shade(s, &b.input(&[]), lights, &mut out.output()).unwrap();
-    out
-}
-
-fn distant(towards: [f32; 3], intensity: f32) -> Arc<ri::Light> {
-    light(
-        "distantlight",
-        &[
-            ("intensity", Value::Float(intensity)),
-            ("from", floats(&towards)),
-            ("to", floats(&[0.0, 0.0, 0.0])),
-        ],
-        DMat4::IDENTITY,
-    )
 }
 
 fn built(

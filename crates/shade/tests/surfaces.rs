@@ -4,47 +4,12 @@ mod common;
 
 use std::sync::Arc;
 
-use common::{Warnings, close, floats, light, shader};
+use common::{Warnings, close, distant, floats, light, one_point, run, shader};
 use glam::DMat4;
 use rib::Value;
 use shade::{LightShader, OutputBuffer, ShaderLibrary, ShadingBatch, SurfaceShader};
 
 const SQRT3_2: f32 = 0.866_025_4;
-
-/// One point on the view axis at (0, 0, 5), facing the eye, with the given colours.
-fn one_point(cs: [f32; 3], os: [f32; 3]) -> ShadingBatch {
-    let mut b = ShadingBatch::new(1);
-    b.set_position(0, [0.0, 0.0, 5.0]);
-    b.set_normal(0, [0.0, 0.0, -1.0]);
-    for c in 0..3 {
-        b.cs[c][0] = cs[c];
-        b.os[c][0] = os[c];
-    }
-    b
-}
-
-fn run(
-    surface: &dyn SurfaceShader,
-    batch: &ShadingBatch,
-    lights: &[Arc<dyn LightShader>],
-) -> OutputBuffer {
-    let mut out = OutputBuffer::new(batch.len());
-    shade::shade(surface, &batch.input(&[]), lights, &mut out.output()).unwrap();
-    out
-}
-
-/// A distant light whose light arrives along `-towards` (so `L = towards` at the surface).
-fn distant(towards: [f32; 3], intensity: f32) -> Arc<ri::Light> {
-    light(
-        "distantlight",
-        &[
-            ("intensity", Value::Float(intensity)),
-            ("from", floats(&towards)),
-            ("to", floats(&[0.0, 0.0, 0.0])),
-        ],
-        DMat4::IDENTITY,
-    )
-}
 
 /// A surface and lights built from the graphics state, and the warnings given.
 type Built = (

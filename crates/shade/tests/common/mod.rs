@@ -5,6 +5,43 @@ use std::sync::Arc;
 
 use glam::DMat4;
 use rib::{Location, Param, Value};
+use shade::{LightShader, OutputBuffer, ShadingBatch, SurfaceShader};
+
+/// One point on the view axis at (0, 0, 5), facing the eye, with the given colours.
+pub fn one_point(cs: [f32; 3], os: [f32; 3]) -> ShadingBatch {
+    let mut b = ShadingBatch::new(1);
+    b.set_position(0, [0.0, 0.0, 5.0]);
+    b.set_normal(0, [0.0, 0.0, -1.0]);
+    for c in 0..3 {
+        b.cs[c][0] = cs[c];
+        b.os[c][0] = os[c];
+    }
+    b
+}
+
+/// Runs `surface` on `batch` under `lights` (the batch is consistent by construction).
+pub fn run(
+    surface: &dyn SurfaceShader,
+    batch: &ShadingBatch,
+    lights: &[Arc<dyn LightShader>],
+) -> OutputBuffer {
+    let mut out = OutputBuffer::new(batch.len());
+    shade::shade(surface, &batch.input(&[]), lights, &mut out.output()).unwrap();
+    out
+}
+
+/// A distant light whose light arrives along `-towards` (so `L = towards` at the surface).
+pub fn distant(towards: [f32; 3], intensity: f32) -> Arc<ri::Light> {
+    light(
+        "distantlight",
+        &[
+            ("intensity", Value::Float(intensity)),
+            ("from", floats(&towards)),
+            ("to", floats(&[0.0, 0.0, 0.0])),
+        ],
+        DMat4::IDENTITY,
+    )
+}
 
 /// A `ri::Shader` as `Surface name params…` would make it, typed with the standard
 /// declarations; parameter `k` is located at `t.rib:1:(10 + k)`.
