@@ -363,44 +363,26 @@ fn makers_reject_bad_input_and_leave_no_partial_file() {
     let junk = dir.path().join("junk.tif");
     std::fs::write(&junk, b"II*\0not really").unwrap();
     let out = dir.path().join("out.tx");
-    assert!(
+    // Periodic, box-filtered, twidth 1: only the input, output and swidth vary.
+    let make = |input: &std::path::Path, output: &std::path::Path, swidth: f32| {
         make_texture(
-            &junk,
-            &out,
+            input,
+            output,
             Wrap::Periodic,
             Wrap::Periodic,
             Filter::Box,
+            swidth,
             1.0,
-            1.0
         )
-        .is_err()
-    );
+    };
+    assert!(make(&junk, &out, 1.0).is_err());
     let src = dir.path().join("g.tif");
     gradient(&src);
-    let e = make_texture(
-        &src,
-        &out,
-        Wrap::Periodic,
-        Wrap::Periodic,
-        Filter::Box,
-        f32::NAN,
-        1.0,
-    );
+    let e = make(&src, &out, f32::NAN);
     assert!(matches!(e, Err(TextureError::Invalid { .. })));
     // Writing into a directory that does not exist fails cleanly.
     let nowhere = dir.path().join("no/such/dir/out.tx");
-    assert!(
-        make_texture(
-            &src,
-            &nowhere,
-            Wrap::Periodic,
-            Wrap::Periodic,
-            Filter::Box,
-            1.0,
-            1.0
-        )
-        .is_err()
-    );
+    assert!(make(&src, &nowhere, 1.0).is_err());
     let left: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name())
