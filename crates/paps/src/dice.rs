@@ -6,9 +6,10 @@
 //! fast path for 2 × 2) are the sampler's most performance-sensitive code; the
 //! classification and the chunk's batching stay in [`crate::optimised`].
 
-use crate::interface::{POLY_VERTICES, SentBatch};
+use crate::interface::{POLY_VERTICES, Quad, SentBatch};
 use crate::lattice::{self, Dims};
 use crate::measure::{self, CHANNELS};
+use crate::micro::{self, GridGrow};
 use crate::rows;
 use crate::soa::{Geo, Point, push_sent};
 use crate::stats::Stats;
@@ -29,6 +30,8 @@ pub(crate) struct DiceScratch {
     out: [Vec<f32>; CHANNELS],
     /// The sampling columns' fractions j / ru inside a shading cell.
     frac: Vec<f32>,
+    /// Micro-quad mode: the grows of the lattice's boundary segments.
+    grow: GridGrow,
 }
 
 /// One piece diced into a lattice, with where its data lie in the chunk's batches.
@@ -45,6 +48,10 @@ pub(crate) struct Dice {
     pub shade: usize,
     /// Sides 1: send front-facing points and samples only.
     pub one_sided: bool,
+    /// Micro-quad mode: every shading point is coloured, and [`Dice::emit_quads`] sends.
+    pub micro: bool,
+    /// Micro-quad mode: the sags of the piece's edges ab, bd, dc, ca (see `micro`).
+    pub sags: [f32; 4],
 }
 
 /// Colours a dice's emit reads: the chunk's shading batch, the dice's picks (see `rows`) and,
@@ -52,23 +59,24 @@ pub(crate) struct Dice {
 pub(crate) type Colours<'a> = (&'a [Vec<f32>; CHANNELS], &'a [bool], Option<&'a [bool]>);
 
 impl Dice {
-    /// Colours the lattice (shaded points from the chunk's shading batch, the shading
-    /// points a row did not pick linear between its picks, the others bilinear within their
-    /// shading cell) and sends its owned points and its cells' coverage, row by row over
-    /// contiguous slices. A shading point that is not live (Sides 1: its colour reaches no
-    /// front-facing point) was not shaded and colours only back-facing points, which are not
-    /// sent.
-    pub(crate) fn emit(
+    /// Is the colour of shading-lattice point (k, l) needed? In micro-quad mode every one
+    /// is (each quad carries its four corners' colours); else see [`needs_colour`].
+    fn needs(&self, k: u32, l: u32, sparse: bool) -> bool {
+        self.micro || needs_colour(k, l, &self.d, &self.r, sparse)
+    }
+
+    /// Colours the shading lattice into `sc.grid`: shaded points from the chunk's shading
+    /// batch, the corners carried, the shading points a row did not pick linear between
+    /// its picks.
+    fn colour_grid(
         &self,
-        lat: &Geo,
         (shaded, picked, live): Colours<'_>,
         sc: &mut DiceScratch,
-        b: &mut SentBatch,
         st: &mut Stats,
     ) {
         let Dims { nu, nv, ru, rv } = self.d;
         let (mu, mv) = (nu / ru, nv / rv);
-        let (w, gw) = ((nu + 1) as usize, (mu + 1) as usize);
+        let gw = (mu + 1) as usize;
         // The shading lattice's colours, in the order they were queued; corners carried.
         for g in sc.grid.iter_mut() {
             g.clear();
@@ -84,15 +92,13 @@ impl Dice {
                 let at = row.start + kk as usize;
                 if !pk[kk as usize] {
                     // Coloured by `fill_row` below; counted where it is sent.
-                    st.interpolated += u64::from(owned(k, l, nu, nv, &self.r));
+                    st.interpolated += u64::from(self.micro || owned(k, l, nu, nv, &self.r));
                 } else if is_corner(k, l, nu, nv) {
                     let n = usize::from(k == nu) + 2 * usize::from(l == nv);
                     for (g, &v) in sc.grid.iter_mut().zip(&self.corners[n].ch) {
                         g[at] = v;
                     }
-                } else if needs_colour(k, l, &self.d, &self.r, sparse)
-                    && live.is_none_or(|lv| lv[at])
-                {
+                } else if self.needs(k, l, sparse) && live.is_none_or(|lv| lv[at]) {
                     for (g, sh) in sc.grid.iter_mut().zip(shaded) {
                         g[at] = sh[s];
                     }
@@ -105,6 +111,69 @@ impl Dice {
                 }
             }
         }
+    }
+
+    /// Micro-quad mode's Step 6 for a dice whose sampling lattice is its shading lattice
+    /// (`ru = rv = 1`, see [`crate::micro`]): colours the lattice and sends one quad per
+    /// cell, its facing its corners' majority, its boundary edges grown and its interior
+    /// edges (shared exactly with the next cell) not.
+    pub(crate) fn emit_quads(
+        &self,
+        lat: &Geo,
+        colours: Colours<'_>,
+        sc: &mut DiceScratch,
+        b: &mut SentBatch,
+        st: &mut Stats,
+    ) {
+        debug_assert!(
+            self.d.ru == 1 && self.d.rv == 1,
+            "micro-quad dice are unrefined"
+        );
+        self.colour_grid(colours, sc, st);
+        let (nu, nv) = (self.d.nu as usize, self.d.nv as usize);
+        let w = nu + 1;
+        let xy = |n: usize| [lat.x[self.lat + n], lat.y[self.lat + n]];
+        sc.grow.measure(|k, l| xy(l * w + k), (nu, nv), self.sags);
+        for l in 0..nv {
+            for k in 0..nu {
+                let g = [
+                    l * w + k,
+                    l * w + k + 1,
+                    (l + 1) * w + k,
+                    (l + 1) * w + k + 1,
+                ];
+                let n = g.map(|g| self.lat + g);
+                let q = Quad {
+                    x: n.map(|n| lat.x[n]),
+                    y: n.map(|n| lat.y[n]),
+                    z: n.map(|n| lat.z[n]),
+                    colour: std::array::from_fn(|c| g.map(|g| sc.grid[c][g])),
+                    opacity: std::array::from_fn(|c| g.map(|g| sc.grid[3 + c][g])),
+                    front: micro::majority(n.map(|n| lat.front[n])),
+                    grow: sc.grow.cell(k, l),
+                };
+                micro::send(&mut b.quads, st, self.one_sided, &q);
+            }
+        }
+    }
+
+    /// Colours the lattice (its shading lattice by [`Dice::colour_grid`], the other points
+    /// bilinear within their shading cell) and sends its owned points and its cells'
+    /// coverage, row by row over contiguous slices. A shading point that is not live
+    /// (Sides 1: its colour reaches no front-facing point) was not shaded and colours only
+    /// back-facing points, which are not sent.
+    pub(crate) fn emit(
+        &self,
+        lat: &Geo,
+        colours: Colours<'_>,
+        sc: &mut DiceScratch,
+        b: &mut SentBatch,
+        st: &mut Stats,
+    ) {
+        self.colour_grid(colours, sc, st);
+        let Dims { nu, nv, ru, rv } = self.d;
+        let (mu, mv) = (nu / ru, nv / rv);
+        let (w, gw) = ((nu + 1) as usize, (mu + 1) as usize);
         // The fractions of the sampling columns inside one shading cell.
         sc.frac.clear();
         sc.frac.extend((0..ru).map(|j| j as f32 / ru as f32));

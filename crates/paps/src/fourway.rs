@@ -42,14 +42,20 @@
 //! ## Coverage
 //! Each leaf sends one coverage sample: the projected area of its four sub-quads through
 //! its nine points, at its centre f, with f's facing (see the crate docs).
+//!
+//! ## Micro-quads
+//! With [`Options::micro_quads`] the rates are the shading rate alone, no point is sent,
+//! and each leaf sends the quad of its corners instead of its coverage (see the
+//! crate's `micro` module); under Sides 1 back-facing quads are dropped.
 
 use crate::drive::{ChunkOut, Sizes, Span, Spares, chunk_len, morton, pieces, unmorton, walk};
 use crate::error::PapsError;
 use crate::interface::{PixelSpaceSurface, PointShader, PointSink, SentBatch};
 use crate::measure::{self, A, B, C, D, E, F, G, H, I};
+use crate::micro;
 use crate::options::{Options, Spacings};
 use crate::root::{ROOT_UV, root_cells, start};
-use crate::soa::{Geo, Point, push_sent, reserve_coverage, reserve_points};
+use crate::soa::{Geo, Point, push_sent, reserve_sends};
 use crate::stats::Stats;
 
 use rayon::prelude::*;
@@ -149,7 +155,7 @@ fn pass1(
 }
 
 fn pass3(
-    (chunk, spares): (&[Span<'_>], &Spares),
+    (chunk, spares, opts): (&[Span<'_>], &Spares, &Options),
     p1: &Pass1,
     splitting: &[u64],
     shader: &impl PointShader,
@@ -189,8 +195,7 @@ fn pass3(
         .filter(|f| matches!(f, Fate::Leaf | Fate::Forced))
         .count();
     let mut batch = spares.take();
-    reserve_points(&mut batch.points, 5 * n_split);
-    reserve_coverage(&mut batch.coverage, n_leaf);
+    reserve_sends(&mut batch, opts.micro_quads, (5 * n_split, n_leaf));
     let mut children = spares.take_cells(4 * n_split);
     let (mut m, mut s) = (0, 0);
     for (n, (cells, k)) in pieces(chunk).enumerate() {
@@ -209,8 +214,14 @@ fn pass3(
                 }
                 let corners = cells.corners(k);
                 let nine = nine_xy(&corners, &p1.mids, base);
-                let area = measure::leaf_area(&nine);
                 let f = p1.mids.point(base + 1);
+                if opts.micro_quads {
+                    let [a, b, c, d] = &corners;
+                    let quad = micro::of_points([a, b, c, d], f.front, micro::leaf_grow(&nine));
+                    micro::send(&mut batch.quads, &mut stats, opts.one_sided, &quad);
+                    continue;
+                }
+                let area = measure::leaf_area(&nine);
                 batch.coverage.push(
                     [f.x, f.y, f.z],
                     area as f32,
@@ -237,12 +248,12 @@ fn pass3(
                     }
                     stats.interpolated += 5;
                 }
-                // Step 6 with the don't-send rule.
+                // Step 6 with the don't-send rule (micro-quad mode: leaves send the quads).
                 let (i, j) = (cells.i[k], cells.j[k]);
                 let send_e = i == 0 || !splits(i - 1, j);
                 let send_h = j == 0 || !splits(i, j - 1);
                 for (q, send) in [send_e, true, true, send_h, true].into_iter().enumerate() {
-                    if send {
+                    if send && !opts.micro_quads {
                         let (u, v) = (p1.mids.u[base + q], p1.mids.v[base + q]);
                         push_sent(&mut batch.points, u, v, &p[E + q]);
                         stats.sent += 1;
@@ -299,9 +310,9 @@ pub(crate) fn run(
     opts: &Options,
     sp: Spacings,
 ) -> Result<Stats, PapsError> {
-    let (mut stats, corners) = match start(surface, shader, opts) {
-        Ok(started) => started,
-        Err(stats) => return Ok(stats),
+    let (mut stats, corners) = start(surface, shader, opts);
+    let Some(corners) = corners else {
+        return Ok(stats);
     };
     let cells = root_cells(&corners);
     // The thesis's mode drops a piece with a point that maps to nothing, the root too.
@@ -313,13 +324,16 @@ pub(crate) fn run(
         stats.pieces_per_loop = vec![1, 0];
         return Ok(stats);
     }
-    // The root's corners are sent before the loop (thesis footnote 6).
-    let mut first = SentBatch::default();
-    for (n, (u, v)) in ROOT_UV.into_iter().enumerate() {
-        push_sent(&mut first.points, u, v, &corners[n]);
+    // The root's corners are sent before the loop (thesis footnote 6); micro-quad mode
+    // sends only the leaves' quads.
+    if !opts.micro_quads {
+        let mut first = SentBatch::default();
+        for (n, (u, v)) in ROOT_UV.into_iter().enumerate() {
+            push_sent(&mut first.points, u, v, &corners[n]);
+        }
+        stats.sent += 4;
+        sink.receive(&first);
     }
-    stats.sent += 4;
-    sink.receive(&first);
 
     let sizes = Sizes {
         window: opts.max_pieces.min(4 * WINDOW) / 4,
@@ -342,7 +356,7 @@ pub(crate) fn run(
         let out = chunks
             .par_iter()
             .zip(&p1)
-            .map(|(c, p)| pass3((c, spares), p, codes, shader))
+            .map(|(c, p)| pass3((c, spares, opts), p, codes, shader))
             .collect();
         if let Some(s) = chunks.last().and_then(|c| c.last()) {
             let k = s.range.end - 1;

@@ -306,32 +306,149 @@ impl SentCoverage {
     }
 }
 
-/// One batch the sampler sends: colour points and coverage samples, in a deterministic order
-/// (the same for any thread count).
+/// One micro-quad (see [`SentQuads`]): corners a b c d at (u0, v0), (u1, v0), (u0, v1),
+/// (u1, v1) of its cell; edges ab, bd, dc, ca for `grow`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Quad {
+    /// Raster x of the corners.
+    pub x: [f32; 4],
+    /// Raster y of the corners.
+    pub y: [f32; 4],
+    /// Scaled depth of the corners.
+    pub z: [f32; 4],
+    /// Colour (Ci) r, g, b at the corners.
+    pub colour: [[f32; 4]; 3],
+    /// Opacity (Oi) r, g, b at the corners.
+    pub opacity: [[f32; 4]; 3],
+    /// Facing of the quad.
+    pub front: bool,
+    /// Outward dilation in pixels of edges ab, bd, dc, ca.
+    pub grow: [f32; 4],
+}
+
+/// Micro-quads: screen-space quads with shaded corners, for the "hidden" hider (micro-quad
+/// mode only, [`Options::micro_quads`](crate::Options::micro_quads)), SoA.
+///
+/// Corner order a b c d: a = (u0, v0), b = (u1, v0), c = (u0, v1), d = (u1, v1) of the
+/// cell, so the quad's boundary is a b d c. One quad per final shading cell: a dice sends
+/// its lattice's cells, a leaf (or what is left of a piece that maps only in part) its
+/// corners' quad, the uniform sampler its grid's cells. Adjacent cells of one grid share
+/// their corners exactly; where pieces of different resolution or other primitives meet,
+/// the boundary edges are dilated by `grow` (see the crate's `micro` module docs: the
+/// chord sag at T-junctions and seams).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SentQuads {
+    /// Raster x of the 4 corners.
+    pub x: Vec<[f32; 4]>,
+    /// Raster y of the 4 corners.
+    pub y: Vec<[f32; 4]>,
+    /// Scaled depth of the 4 corners.
+    pub z: Vec<[f32; 4]>,
+    /// Ci r g b at the corners.
+    pub colour: [Vec<[f32; 4]>; 3],
+    /// Oi r g b at the corners.
+    pub opacity: [Vec<[f32; 4]>; 3],
+    /// Facing of the quad: a leaf's centre's; for a grid cell (or a remnant without a
+    /// mapped centre) the majority of its corners', two of four counting as front.
+    pub front: Vec<bool>,
+    /// Outward dilation in pixels of edges ab, bd, dc, ca (see "cracks" in the `micro`
+    /// module docs); 0.0 for an edge shared exactly with another quad of the same grid.
+    pub grow: Vec<[f32; 4]>,
+}
+
+impl SentQuads {
+    /// Number of quads.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when no quad is held.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Removes every quad, keeping the allocations (for reuse).
+    pub fn clear(&mut self) {
+        for v in [&mut self.x, &mut self.y, &mut self.z, &mut self.grow] {
+            v.clear();
+        }
+        for c in 0..3 {
+            self.colour[c].clear();
+            self.opacity[c].clear();
+        }
+        self.front.clear();
+    }
+
+    /// Appends every quad of `other`, keeping order.
+    pub fn append(&mut self, other: &mut SentQuads) {
+        self.x.append(&mut other.x);
+        self.y.append(&mut other.y);
+        self.z.append(&mut other.z);
+        for c in 0..3 {
+            self.colour[c].append(&mut other.colour[c]);
+            self.opacity[c].append(&mut other.opacity[c]);
+        }
+        self.front.append(&mut other.front);
+        self.grow.append(&mut other.grow);
+    }
+
+    /// Pushes one quad.
+    pub fn push(&mut self, q: &Quad) {
+        self.x.push(q.x);
+        self.y.push(q.y);
+        self.z.push(q.z);
+        for c in 0..3 {
+            self.colour[c].push(q.colour[c]);
+            self.opacity[c].push(q.opacity[c]);
+        }
+        self.front.push(q.front);
+        self.grow.push(q.grow);
+    }
+
+    /// Quad `k`.
+    pub fn get(&self, k: usize) -> Quad {
+        Quad {
+            x: self.x[k],
+            y: self.y[k],
+            z: self.z[k],
+            colour: std::array::from_fn(|c| self.colour[c][k]),
+            opacity: std::array::from_fn(|c| self.opacity[c][k]),
+            front: self.front[k],
+            grow: self.grow[k],
+        }
+    }
+}
+
+/// One batch the sampler sends: colour points and coverage samples, or (micro-quad mode)
+/// micro-quads, in a deterministic order (the same for any thread count).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SentBatch {
-    /// Colour points (each u-v point at most once per primitive).
+    /// Colour points (each u-v point at most once per primitive); empty in micro-quad mode.
     pub points: SentPoints,
-    /// Coverage samples of leaf pieces.
+    /// Coverage samples of leaf pieces; empty in micro-quad mode.
     pub coverage: SentCoverage,
+    /// Micro-quads (micro-quad mode only).
+    pub quads: SentQuads,
 }
 
 impl SentBatch {
-    /// Removes every point and sample, keeping the allocations (for reuse).
+    /// Removes every point, sample and quad, keeping the allocations (for reuse).
     pub fn clear(&mut self) {
         self.points.clear();
         self.coverage.clear();
+        self.quads.clear();
     }
 
-    /// True when the batch holds neither points nor samples.
+    /// True when the batch holds neither points, samples nor quads.
     pub fn is_empty(&self) -> bool {
-        self.points.is_empty() && self.coverage.is_empty()
+        self.points.is_empty() && self.coverage.is_empty() && self.quads.is_empty()
     }
 
     /// Appends `other`, keeping order.
     pub fn append(&mut self, other: &mut SentBatch) {
         self.points.append(&mut other.points);
         self.coverage.append(&mut other.coverage);
+        self.quads.append(&mut other.quads);
     }
 }
 

@@ -45,6 +45,14 @@
 //! get α. Colour and depth remain weighted averages of the sent points, as the thesis has
 //! them. For Sides 2 the front and back coverage tallies replace the thesis's front and back
 //! point counts in its constructed-squares construction (fig. 2.3).
+//!
+//! ## Micro-quads for the hidden hider
+//! With [`Options::micro_quads`] the sampler serves RenderMan's "hidden" hider instead of
+//! object images: only the shading rate decides where pieces end, and each final shading
+//! cell is sent as a screen-space quad with shaded corners ([`SentQuads`]) for the hider to
+//! test its own jittered samples against. A grid's quads share their corners; the edges on
+//! a piece's boundary are grown by an estimate of their chord's sag, so T-junctions and
+//! seams leave no crack (the private `micro` module has the rule).
 
 mod dice;
 mod drive;
@@ -53,6 +61,7 @@ pub mod fourway;
 pub mod interface;
 mod lattice;
 pub mod measure;
+mod micro;
 pub mod optimised;
 pub mod options;
 mod resize;
@@ -65,8 +74,8 @@ pub mod uniform;
 
 pub use error::PapsError;
 pub use interface::{
-    Bound3, POLY_VERTICES, PixelOut, PixelSpaceSurface, PointShader, PointSink, SentBatch,
-    SentCoverage, SentPoints, ShadeIn, ShadeOut, UvRect,
+    Bound3, POLY_VERTICES, PixelOut, PixelSpaceSurface, PointShader, PointSink, Quad, SentBatch,
+    SentCoverage, SentPoints, SentQuads, ShadeIn, ShadeOut, UvRect,
 };
 pub use options::{MAX_DEPTH, Options, Spacings, SplitMode};
 pub use stats::Stats;

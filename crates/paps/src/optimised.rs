@@ -44,6 +44,15 @@
 //!    lattice point (through a shading cell holding one, or through its row's unshaded
 //!    points).
 //!
+//! 6. **Micro-quads** ([`Options::micro_quads`]): the sampling spacing is the shading
+//!    spacing, so a piece ends when it meets the shading rate and a dice is unrefined
+//!    (`ru = rv = 1`: its lattice is its mapped shading lattice, every point shaded or
+//!    filled along its uneven row). No point or coverage is sent: a dice sends one quad per
+//!    lattice cell, a leaf the quad of its corners, a remnant the quad of the corners that
+//!    map (the others at their mean); boundary edges grow by their chord sag (the crate's
+//!    `micro` module). Ownership does not apply: the ending pieces' cells tile the u-v
+//!    square once, and every dice colours its whole lattice, its far column and row too.
+//!
 //! The rate test here is on edges, `≤` the spacing, not on the diagonals: the shading rate
 //! is an *area* per point, and a lattice whose edges are at most √ShadingRate has at most
 //! ShadingRate of area per point, whatever its shear. (The diagonal sums cost the thesis
@@ -65,11 +74,12 @@ use crate::error::PapsError;
 use crate::interface::{PixelSpaceSurface, PointShader, PointSink, SentBatch};
 use crate::lattice::{self, Dims};
 use crate::measure::{self, A, B, C, D, E, F, G, H, I};
+use crate::micro;
 use crate::options::{Options, Spacings};
 use crate::resize;
 use crate::root::{root_cells, start};
 use crate::rows;
-use crate::soa::{Cells, Geo, Point, push_sent, reserve_coverage, reserve_points};
+use crate::soa::{Cells, Geo, Point, push_sent, reserve_sends};
 use crate::stats::Stats;
 
 /// Most shading intervals along one direction of a dice.
@@ -193,6 +203,9 @@ fn classify(p: &[[f32; 2]; 9], depth: (u8, u8), opts: &Options, sp: Spacings) ->
     }
     let (mu, ru) = intervals(umax, sp);
     let (mv, rv) = intervals(vmax, sp);
+    // Micro-quad mode: the sampling lattice is the shading lattice (whatever the rounding
+    // of `intervals` says with equal spacings).
+    let (ru, rv) = if opts.micro_quads { (1, 1) } else { (ru, rv) };
     let (nu, nv) = (mu.saturating_mul(ru), mv.saturating_mul(rv));
     let too_big_u = mu > DICE_SHADE_MAX || nu > DICE_LATTICE_MAX;
     let too_big_v = mv > DICE_SHADE_MAX || nv > DICE_LATTICE_MAX;
@@ -250,7 +263,7 @@ fn send_owned_corners(
 fn emit_remnant(
     b: &mut SentBatch,
     st: &mut Stats,
-    (r, one_sided): (&crate::UvRect, bool),
+    (r, opts): (&crate::UvRect, &Options),
     corners: &[Point; 4],
     mids: &Geo,
     mid: usize,
@@ -262,6 +275,11 @@ fn emit_remnant(
             mids.point(mid + q - E)
         }
     });
+    if opts.micro_quads {
+        remnant_quad(b, st, opts.one_sided, &pts);
+        return;
+    }
+    let one_sided = opts.one_sided;
     let ok = |p: &Point| p.x.is_finite() && p.y.is_finite() && p.z.is_finite();
     let finite: Vec<&Point> = pts.iter().filter(|p| ok(p)).collect();
     if finite.len() < 2 {
@@ -288,6 +306,40 @@ fn emit_remnant(
     push_outline(b, st, one_sided, &xy, f);
 }
 
+/// Micro-quad mode's remnant: the quad of its corners a b c d, a corner that maps to
+/// nothing replaced by the mean position and colour of those that do (none when fewer than
+/// three do). Its facing is its centre's where that maps, else its mapped corners'
+/// majority; its edges grow as a leaf's where their ends and midpoint map, by the slack
+/// alone where they do not (nothing is known of the surface there).
+fn remnant_quad(b: &mut SentBatch, st: &mut Stats, one_sided: bool, pts: &[Point; 9]) {
+    let ok = |p: &Point| p.x.is_finite() && p.y.is_finite() && p.z.is_finite();
+    let mapped: Vec<&Point> = pts[..4].iter().filter(|p| ok(p)).collect();
+    if mapped.len() < 3 {
+        return;
+    }
+    let n = mapped.len() as f32;
+    let mut mean = Point {
+        x: mapped.iter().map(|p| p.x).sum::<f32>() / n,
+        y: mapped.iter().map(|p| p.y).sum::<f32>() / n,
+        z: mapped.iter().map(|p| p.z).sum::<f32>() / n,
+        ..Point::default()
+    };
+    mean.ch = std::array::from_fn(|c| mapped.iter().map(|p| p.ch[c]).sum::<f32>() / n);
+    let corner = |q: usize| if ok(&pts[q]) { &pts[q] } else { &mean };
+    let front = if ok(&pts[F]) {
+        pts[F].front
+    } else {
+        2 * mapped.iter().filter(|p| p.front).count() >= mapped.len()
+    };
+    let xy: [[f32; 2]; 9] = std::array::from_fn(|q| pts[q].xy());
+    let quad = micro::of_points(
+        [corner(A), corner(B), corner(C), corner(D)],
+        front,
+        micro::leaf_grow(&xy),
+    );
+    micro::send(&mut b.quads, st, one_sided, &quad);
+}
+
 /// A piece's outline through its nine points as one coverage sample at `f` (front-facing
 /// ones only under `one_sided`).
 fn push_outline(
@@ -312,18 +364,26 @@ fn push_outline(
 }
 
 /// A leaf's Step 6: its owned corners, and its outline through its nine points as one
-/// coverage sample at its centre `f` (front-facing ones only under `one_sided`).
+/// coverage sample at its centre `f` (front-facing ones only under Sides 1). In micro-quad
+/// mode instead the quad of its corners, facing as its centre, its edges grown by their
+/// sags (see [`crate::micro`]).
 fn emit_leaf(
     b: &mut SentBatch,
     st: &mut Stats,
-    (r, one_sided): (&crate::UvRect, bool),
+    (r, opts): (&crate::UvRect, &Options),
     corners: &[Point; 4],
     nine: &[[f32; 2]; 9],
     f: &Point,
 ) {
     st.leaves += 1;
-    send_owned_corners(b, st, (r, one_sided), corners);
-    push_outline(b, st, one_sided, nine, f);
+    if opts.micro_quads {
+        let [a, bb, c, d] = corners;
+        let quad = micro::of_points([a, bb, c, d], f.front, micro::leaf_grow(nine));
+        micro::send(&mut b.quads, st, opts.one_sided, &quad);
+        return;
+    }
+    send_owned_corners(b, st, (r, opts.one_sided), corners);
+    push_outline(b, st, opts.one_sided, nine, f);
 }
 
 /// A primitive whose root is one leaf (a face of a fine mesh, see [`is_micro`]), sent at
@@ -362,7 +422,7 @@ fn send_if_one_leaf(
     }
     let mut send = |b: &mut SentBatch| {
         b.clear();
-        emit_leaf(b, stats, (&r, opts.one_sided), corners, &xy, &mids.point(1));
+        emit_leaf(b, stats, (&r, opts), corners, &xy, &mids.point(1));
         sink.receive(b);
     };
     // One batch per thread, reused: a fine mesh sends millions of these.
@@ -395,6 +455,18 @@ struct Plan<'a> {
     exact: bool,
     /// Dice only, when resized: its sizes should the resized shading lattice fail.
     first: Option<Dims>,
+}
+
+/// A dice's sizes without sampling refinement (micro-quad mode: its sampling lattice is
+/// its shading lattice).
+fn unrefined(d: Dims) -> Dims {
+    let (mu, mv) = d.shading();
+    Dims {
+        nu: mu,
+        nv: mv,
+        ru: 1,
+        rv: 1,
+    }
 }
 
 fn dice_kind(d: Dims) -> Kind {
@@ -529,6 +601,11 @@ fn chunk(
                 d,
             };
             let (e, fallback) = resize::resize(&m, sp);
+            let (e, fallback) = if opts.micro_quads {
+                (unrefined(e), unrefined(fallback))
+            } else {
+                (e, fallback)
+            };
             // Only a new shading lattice needs mapping: with the same one, its points (and
             // their u-v, k/n being correctly rounded) are those already mapped.
             if e.shading() != d.shading() {
@@ -659,7 +736,7 @@ fn chunk(
                         let g = row + kk as usize;
                         if pk[kk as usize]
                             && !is_corner(k, l, nu, nv)
-                            && needs_colour(k, l, &d, &r, sparse)
+                            && (opts.micro_quads || needs_colour(k, l, &d, &r, sparse))
                             && is_live(g)
                         {
                             let span = rows::picked_span(pk, kk as usize) as f64;
@@ -675,8 +752,7 @@ fn chunk(
     st.shaded += queue.len() as u64;
     // Steps 5–7 per piece: colours, sends, coverage, children.
     let mut b = spares.take();
-    reserve_points(&mut b.points, n_sent);
-    reserve_coverage(&mut b.coverage, n_cov);
+    reserve_sends(&mut b, opts.micro_quads, (n_sent, n_cov));
     let mut children = spares.take_cells(n_children);
     let mut scratch = DiceScratch::default();
     for p in &plans {
@@ -687,28 +763,14 @@ fn chunk(
             Kind::Remnant => {
                 st.non_finite += 1;
                 let (corners, r) = (cells.corners(k), cells.rect(k));
-                emit_remnant(
-                    &mut b,
-                    &mut st,
-                    (&r, opts.one_sided),
-                    &corners,
-                    &mids,
-                    p.mid,
-                );
+                emit_remnant(&mut b, &mut st, (&r, opts), &corners, &mids, p.mid);
             }
             Kind::Leaf { forced } => {
                 let (corners, r) = (cells.corners(k), cells.rect(k));
                 st.forced_leaves += u64::from(forced);
                 let nine = nine(&corners, &mids, p.mid);
                 let centre = mids.point(p.mid + 1);
-                emit_leaf(
-                    &mut b,
-                    &mut st,
-                    (&r, opts.one_sided),
-                    &corners,
-                    &nine,
-                    &centre,
-                );
+                emit_leaf(&mut b, &mut st, (&r, opts), &corners, &nine, &centre);
             }
             Kind::Split { su, sv, shade } => {
                 let corners = cells.corners(k);
@@ -750,13 +812,16 @@ fn chunk(
             }
             Kind::Dice { nu, nv, ru, rv } => {
                 st.diced += 1;
+                let corners = cells.corners(k);
                 let dice = Dice {
                     d: Dims { nu, nv, ru, rv },
                     r: cells.rect(k),
-                    corners: cells.corners(k),
+                    corners,
                     lat: p.lat,
                     shade: p.shade,
                     one_sided: opts.one_sided,
+                    micro: opts.micro_quads,
+                    sags: micro::edge_sags(&nine(&corners, &mids, p.mid)),
                 };
                 let g = p.grid..p.grid + dice.d.shading_points();
                 let live = if live.is_empty() {
@@ -765,7 +830,11 @@ fn chunk(
                     Some(&live[g.clone()])
                 };
                 let colours = (&shaded, &picked[g], live);
-                dice.emit(&lat, colours, &mut scratch, &mut b, &mut st);
+                if opts.micro_quads {
+                    dice.emit_quads(&lat, colours, &mut scratch, &mut b, &mut st);
+                } else {
+                    dice.emit(&lat, colours, &mut scratch, &mut b, &mut st);
+                }
             }
         }
     }
@@ -817,9 +886,9 @@ pub(crate) fn run(
     opts: &Options,
     sp: Spacings,
 ) -> Result<Stats, PapsError> {
-    let (mut stats, corners) = match start(surface, shader, opts) {
-        Ok(started) => started,
-        Err(stats) => return Ok(stats),
+    let (mut stats, corners) = start(surface, shader, opts);
+    let Some(corners) = corners else {
+        return Ok(stats);
     };
     if send_if_one_leaf(surface, sink, (opts, sp), &corners, &mut stats) {
         return Ok(stats);

@@ -9,6 +9,8 @@
 //!   spacing of the densest of the two sample rows a pixel asks for. With the default
 //!   PixelSamples 2 2 that is 0.5 pixel. The maximum keeps the test isotropic (the eight sums
 //!   are isotropic distances, so one spacing is needed, and the finer one is the safe one).
+//!   In micro-quad mode ([`Options::micro_quads`]) the hider samples the quads itself, so the
+//!   sampling spacing is the shading spacing.
 
 use crate::error::PapsError;
 
@@ -54,8 +56,15 @@ pub struct Options {
     /// lattice point; their area still counts in [`crate::Stats::back_area`], so the
     /// projected area and the oversampling factor keep their meaning. `false` (RiSides 2,
     /// RenderMan's default) sends both faces. The four-way mode and the uniform sampler
-    /// ignore it (they stay the thesis's).
+    /// ignore it (they stay the thesis's), but in micro-quad mode, where every mode and the
+    /// uniform sampler drop back-facing quads.
     pub one_sided: bool,
+    /// Micro-quad mode, for RenderMan's "hidden" hider: only the shading rate matters (the
+    /// sampling spacing is the shading spacing, so a dice's sampling lattice is its shading
+    /// lattice and a leaf meets the shading rate; PixelSamples is the hider's), and each
+    /// final shading cell is sent as one micro-quad ([`crate::SentBatch::quads`]) instead
+    /// of points and coverage. `false` (the default) keeps the thesis's object images.
+    pub micro_quads: bool,
 }
 
 impl Default for Options {
@@ -69,6 +78,7 @@ impl Default for Options {
             max_depth: 24,
             max_pieces: 1 << 23,
             one_sided: false,
+            micro_quads: false,
         }
     }
 }
@@ -82,7 +92,7 @@ pub const MAX_DEPTH: u8 = 30;
 pub struct Spacings {
     /// sqrt(ShadingRate).
     pub shading: f32,
-    /// 1 / max(xsamples, ysamples).
+    /// 1 / max(xsamples, ysamples); the shading spacing in micro-quad mode.
     pub sampling: f32,
 }
 
@@ -104,7 +114,12 @@ impl Options {
             return Err(PapsError::MaxDepth(self.max_depth));
         }
         let shading = sr.sqrt();
-        let sampling = 1.0 / px.max(py);
+        // Micro-quad mode: PixelSamples belongs to the hider, the shading rate is all.
+        let sampling = if self.micro_quads {
+            shading
+        } else {
+            1.0 / px.max(py)
+        };
         if !(shading as f32).is_normal() {
             return Err(PapsError::ShadingRate(sr));
         }

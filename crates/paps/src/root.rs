@@ -14,26 +14,23 @@ use crate::stats::Stats;
 /// The root's u-v corners in the order a b c d.
 pub(crate) const ROOT_UV: [(f64, f64); 4] = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
 
-/// The start of a run: fresh statistics, and the root culled, mapped and shaded; `Err`
-/// with the finished statistics (the thesis's table `1, 0`) when nothing of the primitive
-/// can be seen.
-#[allow(clippy::type_complexity)]
+/// The start of a run: fresh statistics, and the root culled, mapped and shaded; no
+/// corners, the statistics finished (the thesis's table `1, 0`), when nothing of the
+/// primitive can be seen.
 pub(crate) fn start(
     surface: &impl PixelSpaceSurface,
     shader: &impl PointShader,
     opts: &Options,
-) -> Result<(Stats, [Point; 4]), Stats> {
+) -> (Stats, Option<[Point; 4]>) {
     let mut stats = Stats {
         shading_rate: opts.shading_rate,
         ..Stats::default()
     };
-    match root(surface, shader, opts, &mut stats) {
-        Some(corners) => Ok((stats, corners)),
-        None => {
-            stats.pieces_per_loop = vec![1, 0];
-            Err(stats)
-        }
+    let corners = root(surface, shader, opts, &mut stats);
+    if corners.is_none() {
+        stats.pieces_per_loop = vec![1, 0];
     }
+    (stats, corners)
 }
 
 /// Culls, maps and shades the root. `None` when nothing of the primitive can be seen; the

@@ -11,7 +11,8 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 use crate::interface::{
-    PixelOut, PixelSpaceSurface, PointShader, SentCoverage, SentPoints, ShadeIn, ShadeOut, UvRect,
+    PixelOut, PixelSpaceSurface, PointShader, SentBatch, SentCoverage, SentPoints, SentQuads,
+    ShadeIn, ShadeOut, UvRect,
 };
 use crate::measure::CHANNELS;
 
@@ -109,6 +110,31 @@ pub(crate) fn reserve_coverage(c: &mut SentCoverage, n: usize) {
     reserve(&mut c.front, n);
     reserve(&mut c.poly_x, n * crate::interface::POLY_VERTICES);
     reserve(&mut c.poly_y, n * crate::interface::POLY_VERTICES);
+}
+
+/// Reserves room for `n` more micro-quads.
+pub(crate) fn reserve_quads(q: &mut SentQuads, n: usize) {
+    reserve(&mut q.x, n);
+    reserve(&mut q.y, n);
+    reserve(&mut q.z, n);
+    for c in 0..3 {
+        reserve(&mut q.colour[c], n);
+        reserve(&mut q.opacity[c], n);
+    }
+    reserve(&mut q.front, n);
+    reserve(&mut q.grow, n);
+}
+
+/// Reserves room in `b` for what an ending piece sends: `points` points and `samples`
+/// coverage samples, or in micro-quad mode (`micro`) `samples` quads (one per shading cell
+/// where a coverage sample would be one per leaf or lattice cell: at least as many).
+pub(crate) fn reserve_sends(b: &mut SentBatch, micro: bool, (points, samples): (usize, usize)) {
+    if micro {
+        reserve_quads(&mut b.quads, samples);
+    } else {
+        reserve_points(&mut b.points, points);
+        reserve_coverage(&mut b.coverage, samples);
+    }
 }
 
 /// Pushes one point (with its u-v) onto a batch going to the sink.

@@ -26,6 +26,10 @@ pub struct Stats {
     pub non_finite: u64,
     /// Coverage samples sent.
     pub coverage_samples: u64,
+    /// Micro-quads sent (micro-quad mode only; see [`crate::SentQuads`]). Their areas count
+    /// in `front_area` and `back_area` as coverage samples' do, so the projected area and
+    /// the oversampling factor keep their meaning.
+    pub quads: u64,
     /// Summed coverage of front-facing leaves, in square pixels.
     pub front_area: f64,
     /// Summed coverage of back-facing leaves, in square pixels.
@@ -59,6 +63,7 @@ impl Stats {
         self.forced_leaves += other.forced_leaves;
         self.non_finite += other.non_finite;
         self.coverage_samples += other.coverage_samples;
+        self.quads += other.quads;
         self.front_area += other.front_area;
         self.back_area += other.back_area;
     }
@@ -66,6 +71,16 @@ impl Stats {
     /// Records a coverage sample's area on the right side.
     pub(crate) fn add_area(&mut self, area: f64, front: bool) {
         self.coverage_samples += 1;
+        self.add_side(area, front);
+    }
+
+    /// Records a sent micro-quad's area on the right side.
+    pub(crate) fn add_quad(&mut self, area: f64, front: bool) {
+        self.quads += 1;
+        self.add_side(area, front);
+    }
+
+    fn add_side(&mut self, area: f64, front: bool) {
         if front {
             self.front_area += area;
         } else {

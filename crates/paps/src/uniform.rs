@@ -6,10 +6,17 @@
 //! Every grid point is shaded and sent; each grid cell sends one coverage sample (its
 //! shoelace area, at the mean of its corners, with its first corner's facing), so images
 //! from either sampler finalise the same way.
+//!
+//! In micro-quad mode ([`Options::micro_quads`]) the grid is one grid of micro-quads
+//! instead: each cell is sent as the quad of its four grid points, facing as the majority
+//! of its corners (back-facing ones dropped under Sides 1), its edges on the grid's
+//! boundary grown by their chord sag (see the crate's `micro` module; the grid's edge
+//! midpoints are mapped for it), its interior edges not.
 
 use crate::error::PapsError;
-use crate::interface::{PixelSpaceSurface, PointShader, PointSink, SentBatch};
+use crate::interface::{PixelSpaceSurface, PointShader, PointSink, Quad, SentBatch};
 use crate::measure;
+use crate::micro::{self, GridGrow};
 use crate::options::Options;
 use crate::soa::{Geo, par_chunks, push_sent};
 use crate::stats::Stats;
@@ -32,7 +39,8 @@ impl UniformGrid {
 }
 
 /// Samples one primitive on the fixed grid. `opts` supplies the shading rate (for the
-/// statistics) and the piece limit; rates, frame and mode are not used.
+/// statistics), the piece limit and the micro-quad mode (with Sides 1 in that mode); rates,
+/// frame and split mode are not used.
 pub fn sample_uniform(
     surface: &impl PixelSpaceSurface,
     shader: &impl PointShader,
@@ -83,6 +91,10 @@ pub fn sample_uniform(
         }
     }
     stats.shaded = n as u64;
+    if opts.micro_quads {
+        send_quads(surface, sink, (&all, &ch), grid, opts, &mut stats);
+        return Ok(stats);
+    }
     // Send the points and the cells' coverage, chunk by chunk in order.
     let cells = (nu - 1) * (nv - 1);
     let batches = par_chunks(cells.max(n), |r| {
@@ -125,4 +137,65 @@ pub fn sample_uniform(
         stats.add_counts(&st);
     }
     Ok(stats)
+}
+
+/// Micro-quad mode: the grid's cells as quads, chunk by chunk in order (see the module
+/// docs).
+fn send_quads(
+    surface: &impl PixelSpaceSurface,
+    sink: &mut impl PointSink,
+    (all, ch): (&Geo, &[Vec<f32>; measure::CHANNELS]),
+    UniformGrid { nu, nv }: UniformGrid,
+    opts: &Options,
+    stats: &mut Stats,
+) {
+    // The midpoints of the grid's edges ab, bd, dc, ca, for their sags.
+    let mut mids = Geo::default();
+    for (u, v) in [(0.5, 0.0), (1.0, 0.5), (0.5, 1.0), (0.0, 0.5)] {
+        mids.push_uv(u, v);
+    }
+    mids.map(surface);
+    let xy = |k: usize| [all.x[k], all.y[k]];
+    let corner = [0, nu - 1, nu * (nv - 1), nu * nv - 1].map(xy);
+    let ends = [(0, 1), (1, 3), (3, 2), (2, 0)];
+    let sags: [f32; 4] = std::array::from_fn(|e| {
+        let mid = [mids.x[e], mids.y[e]];
+        micro::sag(corner[ends[e].0], corner[ends[e].1], mid)
+    });
+    let mut grow = GridGrow::default();
+    grow.measure(|k, l| xy(l * nu + k), (nu - 1, nv - 1), sags);
+    let cells = (nu - 1) * (nv - 1);
+    let batches = par_chunks(cells, |r| {
+        let mut b = SentBatch::default();
+        let mut st = Stats::default();
+        for c in r {
+            let (i, j) = (c % (nu - 1), c / (nu - 1));
+            let q = [
+                j * nu + i,
+                j * nu + i + 1,
+                (j + 1) * nu + i,
+                (j + 1) * nu + i + 1,
+            ];
+            let quad = Quad {
+                x: q.map(|k| all.x[k]),
+                y: q.map(|k| all.y[k]),
+                z: q.map(|k| all.z[k]),
+                colour: std::array::from_fn(|c| q.map(|k| ch[c][k])),
+                opacity: std::array::from_fn(|c| q.map(|k| ch[3 + c][k])),
+                front: micro::majority(q.map(|k| all.front[k])),
+                grow: grow.cell(i, j),
+            };
+            if !q.iter().all(|&k| all.finite(k)) {
+                st.non_finite += 1;
+                continue;
+            }
+            micro::send(&mut b.quads, &mut st, opts.one_sided, &quad);
+            st.leaves += 1;
+        }
+        (b, st)
+    });
+    for (b, st) in batches {
+        sink.receive(&b);
+        stats.add_counts(&st);
+    }
 }

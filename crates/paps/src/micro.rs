@@ -1,0 +1,292 @@
+//! Micro-quad output ([`Options::micro_quads`](crate::Options::micro_quads)) for the
+//! "hidden" hider: building a quad from shaded points, its facing, what is sent, and how far
+//! each boundary edge is grown so that neighbouring pieces leave no crack.
+//!
+//! ## Why quads
+//! RenderMan's hidden hider tests jittered subpixel samples against the surface and keeps
+//! every fragment a sample sees, front to back. That needs the surface as a watertight set
+//! of small polygons with shaded corners, not the thesis's points and area tallies: each
+//! final shading cell (a dice's lattice cell, a leaf, the uniform grid's cell) becomes one
+//! quad, its corners the mapped points and their colours.
+//!
+//! ## Cracks
+//! Inside one grid (a dice, or the uniform sampler's grid) neighbouring quads share their
+//! corners exactly, so the grid is watertight and its interior edges grow by 0. Its
+//! boundary is not: where two ending pieces of different resolution meet (a T-junction:
+//! a leaf's edge beside two or four cells of a finer dice), or a piece meets another
+//! primitive or another part of this one (a seam), the two sides are different chords of
+//! the same curve. A chord of length L on a curve of radius R sags `L² / 8R` from it, so
+//! the two polylines differ by up to the coarser side's sag and a sample in between sees
+//! through. Each boundary edge is therefore grown outward (the hider dilates it; it decides
+//! overlaps by depth and drops duplicates of one primitive) by an upper estimate of how far
+//! the true surface edge can lie outside its chord: the larger of
+//!
+//! - (a) `2 s / m²`, `s` the sag of the piece's whole edge (the distance of the edge's
+//!   mapped midpoint — e, g, h or i of the nine points the classification mapped — from
+//!   its corners' chord), `m` the number of segments the edge is cut into: a segment of
+//!   `1/m` the length sags `1/m²` as much on the same curve, and 2 is the margin for the
+//!   curvature varying along the edge (a leaf is one segment, `m = 1`);
+//! - (b) `|p(k−1) − 2 p(k) + p(k+1)| / 2`, the largest second difference of the boundary
+//!   row at the segment's two ends (where it has them): `Δ² ≈ h² P''` and the sag is
+//!   `h² |P''| / 8`, so this is four times the local estimate;
+//!
+//! plus the float slack of its end points, `2e-3 + 2.5e-7 · max(|x|, |y|)` pixels (f32
+//! rounding of positions and of the hider's edge tests). Values that cannot be measured
+//! (a point that maps to nothing) count as 0, so the grow is always finite.
+
+use crate::interface::{Quad, SentQuads};
+use crate::measure::{self, A, B, C, D, E, G, H, I};
+use crate::soa::Point;
+use crate::stats::Stats;
+
+/// The float slack of a segment with ends `p` and `q`: `2e-3 + 2.5e-7 · max(|x|, |y|)`
+/// over both ends (their finite coordinates).
+pub(crate) fn slack(p: [f32; 2], q: [f32; 2]) -> f32 {
+    let m = [p[0], p[1], q[0], q[1]]
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0f32, |m, v| m.max(v.abs()));
+    2e-3 + 2.5e-7 * m
+}
+
+/// The distance of `m` from the segment `p q` (from `p` when they coincide).
+pub(crate) fn sag(p: [f32; 2], q: [f32; 2], m: [f32; 2]) -> f32 {
+    let (d, w) = ([q[0] - p[0], q[1] - p[1]], [m[0] - p[0], m[1] - p[1]]);
+    let len2 = d[0] * d[0] + d[1] * d[1];
+    let t = if len2 > 0.0 {
+        ((w[0] * d[0] + w[1] * d[1]) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (w[0] - t * d[0]).hypot(w[1] - t * d[1])
+}
+
+/// `|p − 2 q + r|`: the second difference of three successive points.
+fn second_difference(p: [f32; 2], q: [f32; 2], r: [f32; 2]) -> f32 {
+    (p[0] - 2.0 * q[0] + r[0]).hypot(p[1] - 2.0 * q[1] + r[1])
+}
+
+/// A measured length, or 0 where it could not be measured (not finite).
+fn known(v: f32) -> f32 {
+    if v.is_finite() { v.max(0.0) } else { 0.0 }
+}
+
+/// The grow of one boundary segment `p q` (see the module docs): the piece edge's sag
+/// `edge_sag` over its `m` segments, the largest second difference `bend` at the
+/// segment's ends (0 where it has none), plus the slack.
+fn segment_grow(edge_sag: f32, m: usize, bend: f32, (p, q): ([f32; 2], [f32; 2])) -> f32 {
+    let m = m.max(1) as f32;
+    let estimate = (2.0 * known(edge_sag) / (m * m)).max(0.5 * known(bend));
+    estimate + slack(p, q)
+}
+
+/// The sags of a piece's edges ab, bd, dc, ca from its nine points (by the midpoints h,
+/// g, i, e).
+pub(crate) fn edge_sags(p: &[[f32; 2]; 9]) -> [f32; 4] {
+    [
+        sag(p[A], p[B], p[H]),
+        sag(p[B], p[D], p[G]),
+        sag(p[D], p[C], p[I]),
+        sag(p[C], p[A], p[E]),
+    ]
+}
+
+/// The grows of a leaf's edges ab, bd, dc, ca: estimate (a) with one segment per edge.
+pub(crate) fn leaf_grow(p: &[[f32; 2]; 9]) -> [f32; 4] {
+    let s = edge_sags(p);
+    let ends = [(A, B), (B, D), (D, C), (C, A)];
+    std::array::from_fn(|n| segment_grow(s[n], 1, 0.0, (p[ends[n].0], p[ends[n].1])))
+}
+
+/// The grows of one boundary row of points (a grid's side, in order), one per segment.
+fn push_row(row: &[[f32; 2]], edge_sag: f32, out: &mut Vec<f32>) {
+    out.clear();
+    let m = row.len().saturating_sub(1);
+    let bend = |k: usize| {
+        if k == 0 || k >= m {
+            0.0
+        } else {
+            known(second_difference(row[k - 1], row[k], row[k + 1]))
+        }
+    };
+    out.extend((0..m).map(|s| {
+        let b = bend(s).max(bend(s + 1));
+        segment_grow(edge_sag, m, b, (row[s], row[s + 1]))
+    }));
+}
+
+/// The grows of a grid's boundary segments (a dice's lattice, the uniform grid): its four
+/// sides' segments; the grid's interior edges grow by 0.
+#[derive(Debug, Default)]
+pub(crate) struct GridGrow {
+    /// Along the first row (edge ab of the grid), one per column segment.
+    top: Vec<f32>,
+    /// Along the last column (edge bd), one per row segment.
+    right: Vec<f32>,
+    /// Along the last row (edge cd), one per column segment.
+    bottom: Vec<f32>,
+    /// Along the first column (edge ac), one per row segment.
+    left: Vec<f32>,
+    /// One side's points.
+    row: Vec<[f32; 2]>,
+    cells: (usize, usize),
+}
+
+impl GridGrow {
+    /// Measures the boundary of a grid of `mu × mv` cells whose point (k, l) is `at(k, l)`;
+    /// `sags` are the sags of the piece's whole edges ab, bd, dc, ca ([`edge_sags`]).
+    pub(crate) fn measure(
+        &mut self,
+        at: impl Fn(usize, usize) -> [f32; 2],
+        (mu, mv): (usize, usize),
+        sags: [f32; 4],
+    ) {
+        self.cells = (mu, mv);
+        let sides = [
+            (
+                &mut self.top,
+                sags[0],
+                (0..=mu).map(|k| (k, 0)).collect::<Vec<_>>(),
+            ),
+            (
+                &mut self.right,
+                sags[1],
+                (0..=mv).map(|l| (mu, l)).collect(),
+            ),
+            (
+                &mut self.bottom,
+                sags[2],
+                (0..=mu).map(|k| (k, mv)).collect(),
+            ),
+            (&mut self.left, sags[3], (0..=mv).map(|l| (0, l)).collect()),
+        ];
+        for (out, s, pts) in sides {
+            self.row.clear();
+            self.row.extend(pts.into_iter().map(|(k, l)| at(k, l)));
+            push_row(&self.row, s, out);
+        }
+    }
+
+    /// The grows of cell (k, l)'s edges ab, bd, dc, ca.
+    pub(crate) fn cell(&self, k: usize, l: usize) -> [f32; 4] {
+        let (mu, mv) = self.cells;
+        let pick = |on: bool, side: &[f32], n: usize| if on { side[n] } else { 0.0 };
+        [
+            pick(l == 0, &self.top, k),
+            pick(k + 1 == mu, &self.right, l),
+            pick(l + 1 == mv, &self.bottom, k),
+            pick(k == 0, &self.left, l),
+        ]
+    }
+}
+
+/// The facing of a grid cell from its corners': front when at least two of four are (a
+/// cell across a silhouette is kept under Sides 1 rather than lost).
+pub(crate) fn majority(front: [bool; 4]) -> bool {
+    front.iter().filter(|&&f| f).count() >= 2
+}
+
+/// The quad of points a b c d (positions and channels), with its facing and grows.
+pub(crate) fn of_points(p: [&Point; 4], front: bool, grow: [f32; 4]) -> Quad {
+    Quad {
+        x: p.map(|q| q.x),
+        y: p.map(|q| q.y),
+        z: p.map(|q| q.z),
+        colour: std::array::from_fn(|c| p.map(|q| q.ch[c])),
+        opacity: std::array::from_fn(|c| p.map(|q| q.ch[3 + c])),
+        front,
+        grow,
+    }
+}
+
+/// The quad's projected area in square pixels: its boundary a b d c by the shoelace
+/// formula, unsigned.
+pub(crate) fn area(q: &Quad) -> f64 {
+    let p = |n: usize| [q.x[n], q.y[n]];
+    measure::quad_area(p(0), p(1), p(3), p(2))
+}
+
+/// Sends `q` unless a corner is not finite. Under Sides 1 (`one_sided`) a back-facing quad
+/// is not sent, its area still counted as back area (as the coverage modes do).
+pub(crate) fn send(out: &mut SentQuads, st: &mut Stats, one_sided: bool, q: &Quad) {
+    if !q.x.iter().chain(&q.y).chain(&q.z).all(|v| v.is_finite()) {
+        return;
+    }
+    let area = area(q);
+    if one_sided && !q.front {
+        st.back_area += area;
+        return;
+    }
+    out.push(q);
+    st.add_quad(area, q.front);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sag of a circle's chord is `R (1 − cos θ/2)`; the estimates bound it.
+    #[test]
+    fn estimates_bound_a_circles_sag() {
+        let r = 50.0f32;
+        let p = |t: f32| [r * t.cos(), r * t.sin()];
+        // A quarter circle cut into 8 segments: whole edge from 0 to π/2, midpoint at π/4.
+        let whole = sag(
+            p(0.0),
+            p(std::f32::consts::FRAC_PI_2),
+            p(std::f32::consts::FRAC_PI_4),
+        );
+        assert!((whole - r * (1.0 - std::f32::consts::FRAC_PI_4.cos())).abs() < 1e-3);
+        let row: Vec<[f32; 2]> = (0..=8)
+            .map(|k| p(k as f32 * std::f32::consts::FRAC_PI_2 / 8.0))
+            .collect();
+        let mut out = Vec::new();
+        push_row(&row, whole, &mut out);
+        assert_eq!(out.len(), 8);
+        let step = std::f32::consts::FRAC_PI_2 / 8.0;
+        let true_sag = r * (1.0 - (step / 2.0).cos());
+        for (s, &g) in out.iter().enumerate() {
+            assert!(g >= true_sag, "segment {s}: grow {g} < sag {true_sag}");
+            // Not wildly over: (b) is about four times the sag, plus the slack.
+            assert!(
+                g <= 4.5 * true_sag + slack(row[s], row[s + 1]),
+                "segment {s}: {g}"
+            );
+        }
+        // A straight row grows by the slack alone.
+        let line: Vec<[f32; 2]> = (0..=4).map(|k| [k as f32, 2.0 * k as f32]).collect();
+        push_row(&line, 0.0, &mut out);
+        for (s, &g) in out.iter().enumerate() {
+            assert_eq!(g, slack(line[s], line[s + 1]));
+        }
+    }
+
+    #[test]
+    fn unknown_values_count_as_zero_and_slack_scales() {
+        assert_eq!(slack([0.0, 0.0], [0.0, 0.0]), 2e-3);
+        assert_eq!(
+            slack([-4000.0, 1.0], [f32::NAN, 3.0]),
+            2e-3 + 2.5e-7 * 4000.0
+        );
+        let g = segment_grow(f32::NAN, 1, f32::INFINITY, ([0.0, 0.0], [1.0, 0.0]));
+        assert_eq!(g, slack([0.0, 0.0], [1.0, 0.0]));
+        assert_eq!(g, 2e-3 + 2.5e-7);
+        // A point off the chord's ends is measured from the nearer end.
+        assert_eq!(sag([0.0, 0.0], [4.0, 0.0], [7.0, 4.0]), 5.0);
+        assert_eq!(sag([1.0, 1.0], [1.0, 1.0], [4.0, 5.0]), 5.0);
+    }
+
+    #[test]
+    fn facing_by_majority_and_grid_cells() {
+        assert!(majority([true, true, false, false]));
+        assert!(!majority([true, false, false, false]));
+        let mut g = GridGrow::default();
+        // A 3 × 2 grid of unit cells, straight sides: only boundary edges grow.
+        g.measure(|k, l| [k as f32, l as f32], (3, 2), [0.0; 4]);
+        assert_eq!(g.cell(1, 0)[1..], [0.0, 0.0, 0.0]);
+        assert!(g.cell(1, 0)[0] > 0.0);
+        let corner = g.cell(2, 1);
+        assert_eq!((corner[0], corner[3]), (0.0, 0.0));
+        assert!(corner[1] > 0.0 && corner[2] > 0.0);
+    }
+}

@@ -1,0 +1,410 @@
+//! Micro-quad mode: the quads tile the surface, their corners are the surface's own points
+//! with the shader's colours, interior edges are shared exactly, boundary edges grow at
+//! least by their chord's sag, Sides 1 drops the back faces, and the output does not depend
+//! on the thread count.
+
+mod common;
+
+use std::collections::HashMap;
+
+use common::{Disk, PoleSphere, Recorder, Square, Torus, UvShader, options};
+use paps::{
+    Options, PixelOut, PixelSpaceSurface, Quad, SplitMode, Stats, UniformGrid, sample,
+    sample_uniform,
+};
+
+const MODES: [SplitMode; 2] = [SplitMode::Optimised, SplitMode::FourWay];
+
+fn micro(mode: SplitMode, shading_rate: f64, frame: (u32, u32)) -> Options {
+    Options {
+        shading_rate,
+        micro_quads: true,
+        ..options(mode, 4.0, frame)
+    }
+}
+
+fn quads(rec: &Recorder) -> Vec<Quad> {
+    rec.batches
+        .iter()
+        .flat_map(|b| (0..b.quads.len()).map(|k| b.quads.get(k)))
+        .collect()
+}
+
+/// Runs the sampler in micro mode and checks that nothing but quads was sent.
+fn run(surface: &impl PixelSpaceSurface, o: &Options) -> (Vec<Quad>, Stats) {
+    let mut rec = Recorder::default();
+    let st = sample(surface, &UvShader, &mut rec, o).unwrap();
+    assert!(
+        rec.batches
+            .iter()
+            .all(|b| b.points.is_empty() && b.coverage.is_empty())
+    );
+    assert_eq!((st.sent, st.coverage_samples), (0, 0));
+    let q = quads(&rec);
+    assert_eq!(st.quads, q.len() as u64);
+    (q, st)
+}
+
+/// Area of the quad's boundary a b d c (shoelace, unsigned).
+fn area(q: &Quad) -> f64 {
+    let order = [0, 1, 3, 2];
+    let mut s = 0.0;
+    for n in 0..4 {
+        let (p, r) = (order[n], order[(n + 1) % 4]);
+        s += f64::from(q.x[p]) * f64::from(q.y[r]) - f64::from(q.x[r]) * f64::from(q.y[p]);
+    }
+    0.5 * s.abs()
+}
+
+/// The corners of edge `e` (ab, bd, dc, ca) of a quad.
+const EDGES: [(usize, usize); 4] = [(0, 1), (1, 3), (3, 2), (2, 0)];
+
+fn corner(q: &Quad, n: usize) -> [f32; 2] {
+    [q.x[n], q.y[n]]
+}
+
+/// Every edge with grow 0 is shared, bit for bit, by exactly two quads.
+fn assert_zero_grow_edges_are_shared(qs: &[Quad]) -> usize {
+    let key = |p: [f32; 2], r: [f32; 2]| {
+        let (p, r) = (p.map(f32::to_bits), r.map(f32::to_bits));
+        if p <= r { (p, r) } else { (r, p) }
+    };
+    let mut count: HashMap<_, usize> = HashMap::new();
+    for q in qs {
+        for (a, b) in EDGES {
+            *count.entry(key(corner(q, a), corner(q, b))).or_default() += 1;
+        }
+    }
+    let mut interior = 0;
+    for q in qs {
+        for (e, (a, b)) in EDGES.into_iter().enumerate() {
+            if q.grow[e] == 0.0 {
+                assert_eq!(count[&key(corner(q, a), corner(q, b))], 2, "{q:?} edge {e}");
+                interior += 1;
+            }
+        }
+    }
+    interior
+}
+
+/// A flat square, several sizes and rates: the quads tile it (their areas sum to its area),
+/// each corner is the map at the u-v the shader saw (colour r, g = u, v), interior edges
+/// are shared and grow by 0, boundary edges by the float slack alone (no sag).
+#[test]
+fn a_flat_square_is_tiled_exactly() {
+    for mode in MODES {
+        for (size, rate) in [
+            (3.3, 1.0),
+            (17.0, 1.0),
+            (60.0, 1.0),
+            (150.0, 4.0),
+            (40.0, 0.25),
+        ] {
+            let sq = Square {
+                x0: 7.25,
+                y0: 3.5,
+                size,
+            };
+            let (qs, st) = run(&sq, &micro(mode, rate, (200, 200)));
+            let total: f64 = qs.iter().map(area).sum();
+            let want = size * size;
+            assert!(
+                (total - want).abs() <= 1e-4 * want,
+                "{mode:?} {size} at {rate}: {total} vs {want}"
+            );
+            assert!((st.projected_area() - want).abs() <= 1e-4 * want);
+            for q in &qs {
+                assert!(q.front);
+                for n in 0..4 {
+                    let (u, v) = (f64::from(q.colour[0][n]), f64::from(q.colour[1][n]));
+                    assert!((f64::from(q.x[n]) - (7.25 + u * size)).abs() < 1e-4 * size);
+                    assert!((f64::from(q.y[n]) - (3.5 + v * size)).abs() < 1e-4 * size);
+                    assert_eq!((q.z[n], q.colour[2][n]), (0.5, 0.5));
+                    assert!(q.opacity.iter().all(|o| o[n] == 1.0));
+                }
+                for (e, (a, b)) in EDGES.into_iter().enumerate() {
+                    let (p, r) = (corner(q, a), corner(q, b));
+                    let on_outline = (p[0] == r[0]
+                        && (p[0] == 7.25 || p[0] == (7.25 + size) as f32))
+                        || (p[1] == r[1] && (p[1] == 3.5 || p[1] == (3.5 + size) as f32));
+                    if on_outline {
+                        assert!(q.grow[e] > 0.0, "outline edge {e} of {q:?}");
+                    }
+                    assert!(
+                        q.grow[e] < 3e-3,
+                        "{mode:?}: a flat edge grows {}",
+                        q.grow[e]
+                    );
+                }
+            }
+            let interior = assert_zero_grow_edges_are_shared(&qs);
+            if mode == SplitMode::Optimised && size >= 17.0 {
+                assert!(st.diced > 0 && interior > 0, "{size}: {st:?}");
+            }
+            // Each quad is one shading cell: its edges at most the shading rate's spacing
+            // (the optimised mode's resized dice: at most twice that).
+            let spacing = 2.0 * rate.sqrt() as f32 + 1e-3;
+            for q in &qs {
+                for (a, b) in EDGES {
+                    let (p, r) = (corner(q, a), corner(q, b));
+                    assert!((p[0] - r[0]).hypot(p[1] - r[1]) <= spacing);
+                }
+            }
+        }
+    }
+}
+
+/// Where the map sends u-v `(u, v)`, in 2D.
+fn map_xy(s: &impl PixelSpaceSurface, u: f64, v: f64) -> [f32; 2] {
+    let (mut x, mut y, mut z, mut f) = ([0.0], [0.0], [0.0], [false]);
+    s.map(
+        &[u],
+        &[v],
+        PixelOut {
+            x: &mut x,
+            y: &mut y,
+            z: &mut z,
+            front: &mut f,
+        },
+    );
+    [x[0], y[0]]
+}
+
+/// Distance of `m` from the segment p r.
+fn off_chord(p: [f32; 2], r: [f32; 2], m: [f32; 2]) -> f64 {
+    let [px, py, rx, ry, mx, my] = [p[0], p[1], r[0], r[1], m[0], m[1]].map(f64::from);
+    let (dx, dy) = (rx - px, ry - py);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((mx - px) * dx + (my - py) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (mx - px - t * dx).hypot(my - py - t * dy)
+}
+
+/// For every grown edge, the surface at the segment's middle u-v (read back from the
+/// shader's colours u, v at its ends) lies within the grow of its chord; returns how many
+/// were checked.
+fn assert_grow_covers_sag(s: &impl PixelSpaceSurface, qs: &[Quad]) -> usize {
+    let mut checked = 0;
+    for q in qs {
+        for (e, (a, b)) in EDGES.into_iter().enumerate() {
+            if q.grow[e] == 0.0 {
+                continue;
+            }
+            let uv = |n: usize| (f64::from(q.colour[0][n]), f64::from(q.colour[1][n]));
+            let ((ua, va), (ub, vb)) = (uv(a), uv(b));
+            let mid = map_xy(s, 0.5 * (ua + ub), 0.5 * (va + vb));
+            let d = off_chord(corner(q, a), corner(q, b), mid);
+            assert!(
+                d <= f64::from(q.grow[e]),
+                "edge {e} of {q:?}: the surface is {d} px off its chord"
+            );
+            checked += 1;
+        }
+    }
+    checked
+}
+
+#[test]
+fn boundary_edges_grow_at_least_by_their_sag() {
+    let disk = |r: f64, power: i32| Disk {
+        cx: 120.0,
+        cy: 110.0,
+        r,
+        power,
+    };
+    let torus = Torus {
+        cx: 120.0,
+        cy: 110.0,
+        big_r: 60.0,
+        small_r: 25.0,
+        sweep: 4.0,
+    };
+    let sphere = PoleSphere {
+        cx: 120.0,
+        cy: 110.0,
+        r: 80.0,
+    };
+    for mode in MODES {
+        for rate in [0.25, 1.0, 4.0] {
+            let o = micro(mode, rate, (240, 220));
+            let mut checked = 0;
+            for (d, name) in [
+                (disk(100.0, 1), "disk"),
+                (disk(90.0, 2), "disk²"),
+                (disk(3.0, 1), "tiny disk"),
+            ] {
+                let (qs, _) = run(&d, &o);
+                checked += assert_grow_covers_sag(&d, &qs);
+                assert!(!qs.is_empty(), "{name}");
+            }
+            let (qs, _) = run(&torus, &o);
+            checked += assert_grow_covers_sag(&torus, &qs);
+            let (qs, _) = run(&sphere, &o);
+            checked += assert_grow_covers_sag(&sphere, &qs);
+            assert!(checked > 1000, "{mode:?} at {rate}: {checked} edges");
+        }
+    }
+}
+
+/// The quads of a curved surface cover its area: a disk of radius 100 to within the
+/// chords' shortfall (`θ² / 12` of the area for chords of angle θ, below 0.1% here).
+#[test]
+fn a_disk_is_covered() {
+    let d = Disk {
+        cx: 120.0,
+        cy: 110.0,
+        r: 100.0,
+        power: 1,
+    };
+    for mode in MODES {
+        let (qs, st) = run(&d, &micro(mode, 1.0, (240, 220)));
+        let total: f64 = qs.iter().map(area).sum();
+        let want = std::f64::consts::PI * 1e4;
+        assert!(
+            total <= want && total > 0.999 * want,
+            "{mode:?}: {total} vs {want}"
+        );
+        assert!(st.shaded as f64 >= want && st.oversampling().unwrap() > 1.0);
+        assert_zero_grow_edges_are_shared(&qs);
+    }
+}
+
+/// Sides 1 sends exactly the front-facing quads of Sides 2, and no back-facing one.
+#[test]
+fn sides_1_sends_no_back_facing_quad() {
+    let torus = Torus {
+        cx: 60.0,
+        cy: 55.0,
+        big_r: 30.0,
+        small_r: 12.0,
+        sweep: 4.0,
+    };
+    let uniform = |one_sided: bool| {
+        let mut rec = Recorder::default();
+        let o = Options {
+            one_sided,
+            ..micro(SplitMode::Optimised, 1.0, (120, 110))
+        };
+        let grid = UniformGrid { nu: 90, nv: 70 };
+        let st = sample_uniform(&torus, &UvShader, &mut rec, grid, &o).unwrap();
+        (quads(&rec), st)
+    };
+    let adaptive = |mode: SplitMode, one_sided: bool| {
+        run(
+            &torus,
+            &Options {
+                one_sided,
+                ..micro(mode, 1.0, (120, 110))
+            },
+        )
+    };
+    let runs = [
+        (
+            adaptive(SplitMode::Optimised, false),
+            adaptive(SplitMode::Optimised, true),
+        ),
+        (
+            adaptive(SplitMode::FourWay, false),
+            adaptive(SplitMode::FourWay, true),
+        ),
+        (uniform(false), uniform(true)),
+    ];
+    for ((both, st2), (front, st1)) in runs {
+        assert!(front.iter().all(|q| q.front));
+        let want: Vec<&Quad> = both.iter().filter(|q| q.front).collect();
+        assert!(want.len() < both.len() && !want.is_empty());
+        assert_eq!(front.len(), want.len());
+        for (a, b) in front.iter().zip(want) {
+            assert_eq!((a.x, a.y, a.z, a.grow), (b.x, b.y, b.z, b.grow));
+            assert_eq!((a.colour, a.opacity), (b.colour, b.opacity));
+        }
+        // The dropped quads' area still counts (as back area).
+        let (a1, a2) = (st1.projected_area(), st2.projected_area());
+        assert!((a1 - a2).abs() <= 1e-9 * a2, "{a1} vs {a2}");
+    }
+}
+
+/// The uniform grid is one grid: (nu − 1)(nv − 1) quads tiling the square, corners at the
+/// grid points, interior edges shared.
+#[test]
+fn uniform_sampler_sends_one_quad_per_cell() {
+    let sq = Square {
+        x0: 2.0,
+        y0: 5.0,
+        size: 50.0,
+    };
+    let (nu, nv) = (13, 8);
+    let mut rec = Recorder::default();
+    let o = micro(SplitMode::Optimised, 1.0, (100, 100));
+    let st = sample_uniform(&sq, &UvShader, &mut rec, UniformGrid { nu, nv }, &o).unwrap();
+    let qs = quads(&rec);
+    assert_eq!(qs.len(), (nu - 1) * (nv - 1));
+    assert_eq!(
+        (st.quads, st.sent, st.shaded),
+        (qs.len() as u64, 0, (nu * nv) as u64)
+    );
+    let total: f64 = qs.iter().map(area).sum();
+    assert!((total - 2500.0).abs() < 1e-3);
+    let cell = (50.0 / (nu - 1) as f32, 50.0 / (nv - 1) as f32);
+    for (n, q) in qs.iter().enumerate() {
+        let (i, j) = ((n % (nu - 1)) as f32, (n / (nu - 1)) as f32);
+        assert!((q.x[0] - (2.0 + i * cell.0)).abs() < 1e-4);
+        assert!((q.y[3] - (5.0 + (j + 1.0) * cell.1)).abs() < 1e-4);
+    }
+    // Interior edges: 2 per cell less the boundary's, each counted from both sides.
+    let boundary = 2 * (nu - 1) + 2 * (nv - 1);
+    assert_eq!(
+        assert_zero_grow_edges_are_shared(&qs),
+        4 * qs.len() - boundary
+    );
+}
+
+/// The same quads in the same order with 1 or 2 threads.
+#[test]
+fn identical_quads_with_one_or_two_threads() {
+    let torus = Torus {
+        cx: 60.0,
+        cy: 55.0,
+        big_r: 30.0,
+        small_r: 12.0,
+        sweep: 4.0,
+    };
+    let run = |threads: usize, mode: SplitMode| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut rec = Recorder::default();
+            let st = sample(&torus, &UvShader, &mut rec, &micro(mode, 0.5, (120, 110))).unwrap();
+            (rec, st)
+        })
+    };
+    for mode in MODES {
+        let (a, sa) = run(1, mode);
+        let (b, sb) = run(2, mode);
+        assert!(sa.quads > 1000, "{mode:?}: {sa:?}");
+        assert_eq!(a, b, "{mode:?}");
+        assert_eq!(sa, sb);
+    }
+}
+
+/// Without the flag nothing is sent as quads.
+#[test]
+fn no_quads_without_the_flag() {
+    let d = Disk {
+        cx: 50.0,
+        cy: 50.0,
+        r: 40.0,
+        power: 1,
+    };
+    for mode in MODES {
+        let mut rec = Recorder::default();
+        let st = sample(&d, &UvShader, &mut rec, &options(mode, 2.0, (100, 100))).unwrap();
+        assert!(rec.batches.iter().all(|b| b.quads.is_empty()));
+        assert!(st.quads == 0 && st.sent > 0 && st.coverage_samples > 0);
+    }
+}
