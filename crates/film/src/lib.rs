@@ -12,6 +12,10 @@
 //! FloatImage ──Exposure, Quantize, mode──► tiff | png | exr file (atomic)      [quantize, display]
 //! ```
 //!
+//! The "hidden" hider takes another path: micro-quads ──insert──► `Bucket` (jittered subpixel
+//! samples with fragment lists) ──resolve──► `BucketPixels`, which the renderer places in
+//! the frame [hidden].
+//!
 //! It knows nothing of RIB or the graphics state: it takes plain numbers, and the renderer
 //! maps options (`PixelFilter`, `Exposure`, `Quantize`, `Display`, `Hider`, `Imager`,
 //! `Sides`, `PixelSamples`) onto these types.
@@ -23,6 +27,7 @@ pub mod display;
 pub mod error;
 pub mod filter;
 mod floor;
+pub mod hidden;
 pub mod image;
 pub mod object;
 pub mod quantize;
@@ -32,6 +37,7 @@ pub use composite::{Hider, Layer, NO_Z, Pixel, SceneImage, composite_pixel};
 pub use display::{Driver, OutputSettings, write_display};
 pub use error::{FilmError, Result};
 pub use filter::{FilterKind, PixelFilter};
+pub use hidden::{Bucket, BucketPixels, HiddenSettings, QuadBatch, SurfaceFlags};
 pub use image::{Channel, DisplayMode, FAR_Z, FloatImage};
 pub use object::{
     Banding, COVERAGE_VERTICES, CoverageBatch, ObjectImage, PointBatch, SendStats, Sides,

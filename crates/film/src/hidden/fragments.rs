@@ -1,0 +1,141 @@
+//! What each sample keeps: its nearest opaque fragment (a z-buffer) and a list of the
+//! transparent fragments in front of it.
+//!
+//! The lists live in one arena per bucket, linked through indices, so inserting costs no
+//! allocation beyond the arena's growth and a bucket's memory is the samples plus the
+//! fragments that reached them. The arena is append-only, so a fragment's arena index is its
+//! insertion order, the tie-break that keeps resolution deterministic.
+//!
+//! A transparent fragment is dropped when it arrives behind the sample's opaque fragment,
+//! and when it repeats a fragment of the same primitive at the same depth (relative
+//! difference at most [`SAME_SURFACE_DEPTH`]): neighbouring quads that overlap by their
+//! grow margin see one surface twice, and counting it twice would darken the seam. Fragments
+//! that a nearer opaque fragment hides later stay in the list and are skipped at resolution.
+
+/// Relative depth difference under which two fragments of one primitive are one surface.
+pub const SAME_SURFACE_DEPTH: f32 = 1e-4;
+
+/// Most fragments one bucket keeps (about 3 GiB); further transparent fragments are
+/// dropped and counted, so no input grows a bucket without bound.
+pub const MAX_FRAGMENTS: usize = 1 << 26;
+
+/// End of a list.
+const NONE: u32 = u32::MAX;
+
+/// Colour, opacity and the holdout flag of a fragment.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Shade {
+    pub colour: [f32; 3],
+    pub opacity: [f32; 3],
+    pub matte: bool,
+}
+
+/// A transparent fragment in a sample's list.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fragment {
+    pub z: f32,
+    pub shade: Shade,
+    source: u32,
+    next: u32,
+}
+
+/// Per-sample fragments of one bucket.
+#[derive(Debug, Clone)]
+pub(crate) struct FragmentStore {
+    /// Depth of each sample's nearest opaque fragment, `INFINITY` where none.
+    opaque_z: Vec<f32>,
+    opaque_shade: Vec<Shade>,
+    /// First transparent fragment of each sample's list (newest first), `NONE` if empty.
+    head: Vec<u32>,
+    arena: Vec<Fragment>,
+    dropped: u64,
+}
+
+impl FragmentStore {
+    /// Empty storage for `samples` samples.
+    pub fn new(samples: usize) -> Self {
+        Self {
+            opaque_z: vec![f32::INFINITY; samples],
+            opaque_shade: vec![Shade::default(); samples],
+            head: vec![NONE; samples],
+            arena: Vec::new(),
+            dropped: 0,
+        }
+    }
+
+    /// Records an opaque fragment: it replaces the sample's opaque fragment if strictly
+    /// nearer (on equal depth the first inserted stays).
+    #[inline]
+    pub fn add_opaque(&mut self, sample: usize, z: f32, shade: Shade) {
+        if z < self.opaque_z[sample] {
+            self.opaque_z[sample] = z;
+            self.opaque_shade[sample] = shade;
+        }
+    }
+
+    /// Records a transparent fragment of primitive `source`.
+    #[inline]
+    pub fn add_transparent(&mut self, sample: usize, z: f32, shade: Shade, source: u32) {
+        // Also drops NaN depths.
+        if z.partial_cmp(&self.opaque_z[sample]) != Some(std::cmp::Ordering::Less) {
+            return;
+        }
+        let tolerance = SAME_SURFACE_DEPTH * z.abs();
+        let mut at = self.head[sample];
+        while let Some(f) = self.arena.get(at as usize) {
+            if f.source == source && (f.z - z).abs() <= tolerance {
+                return;
+            }
+            at = f.next;
+        }
+        if self.arena.len() >= MAX_FRAGMENTS {
+            self.dropped += 1;
+            return;
+        }
+        let index = self.arena.len() as u32;
+        self.arena.push(Fragment {
+            z,
+            shade,
+            source,
+            next: self.head[sample],
+        });
+        self.head[sample] = index;
+    }
+
+    /// Transparent fragments dropped because the bucket's arena was full.
+    pub fn dropped(&self) -> u64 {
+        self.dropped
+    }
+
+    /// The sample's opaque fragment, if any: depth and shade.
+    #[inline]
+    pub fn opaque(&self, sample: usize) -> Option<(f32, Shade)> {
+        let z = self.opaque_z[sample];
+        (z < f32::INFINITY).then(|| (z, self.opaque_shade[sample]))
+    }
+
+    /// Fills `out` with the arena indices of the sample's transparent fragments that are not
+    /// behind its opaque fragment, nearest first (ties by insertion order), and returns the
+    /// depth of its nearest fragment of any kind (`INFINITY` where none).
+    pub fn visible(&self, sample: usize, out: &mut Vec<(f32, u32)>) -> f32 {
+        out.clear();
+        let limit = self.opaque_z[sample];
+        let mut nearest = limit;
+        let mut at = self.head[sample];
+        while let Some(f) = self.arena.get(at as usize) {
+            nearest = nearest.min(f.z);
+            if f.z <= limit {
+                out.push((f.z, at));
+            }
+            at = f.next;
+        }
+        out.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        nearest
+    }
+
+    /// The fragment at an arena index from [`FragmentStore::visible`].
+    #[inline]
+    pub fn fragment(&self, index: u32) -> &Fragment {
+        &self.arena[index as usize]
+    }
+}
