@@ -408,3 +408,49 @@ fn no_quads_without_the_flag() {
         assert!(st.quads == 0 && st.sent > 0 && st.coverage_samples > 0);
     }
 }
+
+/// The square with the corner u + v > 1.3 trimmed away (mapped to NaN).
+struct Trimmed(Square);
+
+impl PixelSpaceSurface for Trimmed {
+    fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
+        let PixelOut { x, y, z, front } = out;
+        self.0.map(u, v, PixelOut { x, y, z, front });
+        for k in 0..u.len() {
+            if u[k] + v[k] > 1.3 {
+                x[k] = f32::NAN;
+            }
+        }
+    }
+    fn bound(&self, r: paps::UvRect) -> paps::Bound3 {
+        self.0.bound(r)
+    }
+}
+
+/// Where a trim curve crosses, the remnants' quads are finite and the quads cover the part
+/// that maps, `1 − 0.7² / 2` of the square, to within a shading spacing along the trim.
+/// (The four-way mode drops a piece with a point that maps to nothing, its root too, as
+/// the thesis does.)
+#[test]
+fn a_trimmed_square_sends_finite_quads_over_what_maps() {
+    let size = 80.0;
+    let t = Trimmed(Square {
+        x0: 10.0,
+        y0: 10.0,
+        size,
+    });
+    {
+        let mode = SplitMode::Optimised;
+        let (qs, st) = run(&t, &micro(mode, 1.0, (100, 100)));
+        assert!(st.non_finite > 0);
+        assert!(
+            qs.iter()
+                .all(|q| q.x.iter().chain(&q.y).all(|v| v.is_finite()))
+        );
+        assert!(qs.iter().all(|q| q.grow.iter().all(|g| g.is_finite())));
+        let total: f64 = qs.iter().map(area).sum();
+        let want = size * size * (1.0 - 0.49 / 2.0);
+        let band = 0.7 * std::f64::consts::SQRT_2 * size;
+        assert!((total - want).abs() < band, "{mode:?}: {total} vs {want}");
+    }
+}
