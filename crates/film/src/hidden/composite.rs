@@ -40,7 +40,7 @@ pub(crate) fn composite_sample(
         if done(&t) {
             return (rgba, depth);
         }
-        over(&store.fragment(index).shade, &mut t, &mut rgba);
+        over(store.shade(index), &mut t, &mut rgba);
     }
     if let Some((_, shade)) = store.opaque(sample) {
         if !done(&t) {

@@ -15,7 +15,7 @@
 /// Relative depth difference under which two fragments of one primitive are one surface.
 pub const SAME_SURFACE_DEPTH: f32 = 1e-4;
 
-/// Most fragments one bucket keeps (about 3 GiB); further transparent fragments are
+/// Most transparent fragments one bucket keeps (40 bytes each, 2.5 GiB); further transparent fragments are
 /// dropped and counted, so no input grows a bucket without bound.
 pub const MAX_FRAGMENTS: usize = 1 << 26;
 
@@ -30,11 +30,11 @@ pub(crate) struct Shade {
     pub matte: bool,
 }
 
-/// A transparent fragment in a sample's list.
+/// The part of a transparent fragment that list walks read: depth, primitive and link. The
+/// shades live in a parallel array, so the duplicate test touches 12 bytes per fragment.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Fragment {
-    pub z: f32,
-    pub shade: Shade,
+struct Link {
+    z: f32,
     source: u32,
     next: u32,
 }
@@ -47,7 +47,9 @@ pub(crate) struct FragmentStore {
     opaque_shade: Vec<Shade>,
     /// First transparent fragment of each sample's list (newest first), `NONE` if empty.
     head: Vec<u32>,
-    arena: Vec<Fragment>,
+    /// The arena: links and shades of every transparent fragment, in insertion order.
+    links: Vec<Link>,
+    shades: Vec<Shade>,
     dropped: u64,
 }
 
@@ -58,9 +60,17 @@ impl FragmentStore {
             opaque_z: vec![f32::INFINITY; samples],
             opaque_shade: vec![Shade::default(); samples],
             head: vec![NONE; samples],
-            arena: Vec::new(),
+            links: Vec::new(),
+            shades: Vec::new(),
             dropped: 0,
         }
+    }
+
+    /// True if a fragment at depth `z` would be behind (or level with, and so after) the
+    /// sample's opaque fragment; also true for a NaN depth.
+    #[inline]
+    pub fn is_hidden(&self, sample: usize, z: f32) -> bool {
+        z.partial_cmp(&self.opaque_z[sample]) != Some(std::cmp::Ordering::Less)
     }
 
     /// Records an opaque fragment: it replaces the sample's opaque fragment if strictly
@@ -76,29 +86,28 @@ impl FragmentStore {
     /// Records a transparent fragment of primitive `source`.
     #[inline]
     pub fn add_transparent(&mut self, sample: usize, z: f32, shade: Shade, source: u32) {
-        // Also drops NaN depths.
-        if z.partial_cmp(&self.opaque_z[sample]) != Some(std::cmp::Ordering::Less) {
+        if self.is_hidden(sample, z) {
             return;
         }
         let tolerance = SAME_SURFACE_DEPTH * z.abs();
         let mut at = self.head[sample];
-        while let Some(f) = self.arena.get(at as usize) {
+        while let Some(f) = self.links.get(at as usize) {
             if f.source == source && (f.z - z).abs() <= tolerance {
                 return;
             }
             at = f.next;
         }
-        if self.arena.len() >= MAX_FRAGMENTS {
+        if self.links.len() >= MAX_FRAGMENTS {
             self.dropped += 1;
             return;
         }
-        let index = self.arena.len() as u32;
-        self.arena.push(Fragment {
+        let index = self.links.len() as u32;
+        self.links.push(Link {
             z,
-            shade,
             source,
             next: self.head[sample],
         });
+        self.shades.push(shade);
         self.head[sample] = index;
     }
 
@@ -122,7 +131,7 @@ impl FragmentStore {
         let limit = self.opaque_z[sample];
         let mut nearest = limit;
         let mut at = self.head[sample];
-        while let Some(f) = self.arena.get(at as usize) {
+        while let Some(f) = self.links.get(at as usize) {
             nearest = nearest.min(f.z);
             if f.z <= limit {
                 out.push((f.z, at));
@@ -133,9 +142,9 @@ impl FragmentStore {
         nearest
     }
 
-    /// The fragment at an arena index from [`FragmentStore::visible`].
+    /// The shade of the fragment at an arena index from [`FragmentStore::visible`].
     #[inline]
-    pub fn fragment(&self, index: u32) -> &Fragment {
-        &self.arena[index as usize]
+    pub fn shade(&self, index: u32) -> &Shade {
+        &self.shades[index as usize]
     }
 }

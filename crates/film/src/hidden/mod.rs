@@ -227,7 +227,8 @@ impl Bucket {
         let store = &mut self.store;
         tri.for_each_covered(&self.grid, |sample, x, y| {
             let z = shading.z.at(x, y, origin);
-            if !z.is_finite() {
+            // Behind the sample's opaque fragment, nothing needs shading.
+            if !z.is_finite() || store.is_hidden(sample, z) {
                 return;
             }
             let shade = shading.shade_at(x, y, origin, matte);
