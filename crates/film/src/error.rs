@@ -29,7 +29,9 @@ pub enum FilmError {
     #[error("unknown display mode \"{0}\" (known: rgb, rgba, a, z, az, rgbz, rgbaz)")]
     UnknownMode(String),
     /// `Display` named a driver this crate does not know.
-    #[error("unknown display driver \"{0}\" (known: file, tiff, png, openexr, exr, framebuffer)")]
+    #[error(
+        "unknown display driver \"{0}\" (known: file, tiff, png, openexr, exr, zfile, framebuffer)"
+    )]
     UnknownDriver(String),
     /// Exposure or Quantize values that cannot be applied.
     #[error("invalid {what}: {why}")]

@@ -34,7 +34,7 @@ pub mod quantize;
 pub mod rect;
 
 pub use composite::{Hider, Layer, NO_Z, Pixel, SceneImage, composite_pixel};
-pub use display::{Driver, OutputSettings, write_display};
+pub use display::{Driver, OutputSettings, ViewMatrices, write_display};
 pub use error::{FilmError, Result};
 pub use filter::{FilterKind, PixelFilter};
 pub use hidden::{Bucket, BucketPixels, HiddenSettings, QuadBatch, SurfaceFlags};

@@ -22,6 +22,7 @@ pub(crate) fn settings(o: &Options) -> Result<OutputSettings, String> {
         exposure: Exposure::new(o.exposure.0, o.exposure.1).map_err(|e| e.to_string())?,
         color: q(&o.quantize_rgba).map_err(|e| format!("Quantize \"rgba\": {e}"))?,
         depth: q(&o.quantize_z).map_err(|e| format!("Quantize \"z\": {e}"))?,
+        matrices: None,
     })
 }
 

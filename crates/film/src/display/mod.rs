@@ -7,6 +7,8 @@
 //! - `"png"`: 8 or 16 bit; PNG has no depth channel, so z is dropped unless it is the only
 //!   channel (a warning says so); float quantization is written as 16-bit.
 //! - `"openexr"` / `"exr"`: 32-bit float channels R, G, B, A, Z, unquantized.
+//! - `"zfile"`: PRMan's depth file (mode `"z"` only), with the view matrices of
+//!   [`OutputSettings::matrices`] ([`zfile_out`]).
 //! - `"framebuffer"`: no window exists yet, so the image is written as TIFF to a file named
 //!   after the display, with a warning the first time.
 //!
@@ -19,6 +21,7 @@ mod exr_out;
 mod png_out;
 mod samples;
 mod tiff_out;
+pub mod zfile_out;
 
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -38,6 +41,8 @@ pub enum Driver {
     Exr,
     /// `"framebuffer"` (written as a TIFF file for now).
     Framebuffer,
+    /// `"zfile"`.
+    ZFile,
 }
 
 impl Driver {
@@ -48,6 +53,7 @@ impl Driver {
             "png" => Self::Png,
             "openexr" | "exr" => Self::Exr,
             "framebuffer" => Self::Framebuffer,
+            "zfile" => Self::ZFile,
             other => return Err(FilmError::UnknownDriver(other.to_owned())),
         })
     }
@@ -62,7 +68,33 @@ pub struct OutputSettings {
     pub color: Quantize,
     /// `Quantize "z"`.
     pub depth: Quantize,
+    /// The view matrices a zfile records; `None` writes identities (a renderer that knows
+    /// its camera passes them).
+    pub matrices: Option<ViewMatrices>,
 }
+
+/// The matrices of the camera that rendered a depth image, row-major as RenderMan writes
+/// matrices (a point is a row vector on the left).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewMatrices {
+    /// World to screen, `Np`.
+    pub world_to_screen: [f32; 16],
+    /// World to camera, `Nl`.
+    pub world_to_camera: [f32; 16],
+}
+
+impl ViewMatrices {
+    /// Both matrices the identity.
+    pub const IDENTITY: ViewMatrices = ViewMatrices {
+        world_to_screen: IDENTITY_4X4,
+        world_to_camera: IDENTITY_4X4,
+    };
+}
+
+/// The 4 x 4 identity, row-major.
+const IDENTITY_4X4: [f32; 16] = [
+    1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+];
 
 impl Default for OutputSettings {
     fn default() -> Self {
@@ -70,6 +102,7 @@ impl Default for OutputSettings {
             exposure: Exposure::default(),
             color: Quantize::RGBA_DEFAULT,
             depth: Quantize::Z_DEFAULT,
+            matrices: None,
         }
     }
 }
@@ -97,6 +130,7 @@ pub fn write_display(
         Driver::Tiff => tiff_out::write(image, path, mode, settings, &mut warnings)?,
         Driver::Png => png_out::write(image, path, mode, settings, &mut warnings)?,
         Driver::Exr => exr_out::write(image, path, mode, settings)?,
+        Driver::ZFile => zfile_out::write(image, path, mode, settings)?,
         Driver::Framebuffer => {
             if !FRAMEBUFFER_WARNED.swap(true, Ordering::Relaxed) {
                 warnings.push(format!(

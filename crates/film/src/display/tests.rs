@@ -323,3 +323,94 @@ fn dithered_output_is_reproducible() {
     .unwrap();
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
 }
+
+/// A zfile read back: width, height, Np, Nl, depths.
+fn read_zfile(bytes: &[u8]) -> (i16, i16, Vec<f32>, Vec<f32>, Vec<f32>) {
+    let f32s = |b: &[u8]| -> Vec<f32> {
+        b.chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect()
+    };
+    assert_eq!(
+        i32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]),
+        zfile_out::ZFILE_MAGIC
+    );
+    let w = i16::from_le_bytes([bytes[4], bytes[5]]);
+    let h = i16::from_le_bytes([bytes[6], bytes[7]]);
+    (
+        w,
+        h,
+        f32s(&bytes[8..72]),
+        f32s(&bytes[72..136]),
+        f32s(&bytes[136..]),
+    )
+}
+
+#[test]
+fn zfile_round_trips_depths_and_matrices() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("depth.z");
+    let img = sample_image();
+    let np: [f32; 16] = std::array::from_fn(|k| k as f32 * 0.5 - 3.0);
+    let nl: [f32; 16] = std::array::from_fn(|k| 100.0 + k as f32);
+    let s = OutputSettings {
+        matrices: Some(ViewMatrices {
+            world_to_screen: np,
+            world_to_camera: nl,
+        }),
+        // Exposure and quantization do not touch a zfile's depths.
+        exposure: Exposure::new(2.0, 2.2).unwrap(),
+        ..OutputSettings::default()
+    };
+    let w = write_display(
+        &img,
+        &path,
+        Driver::from_name("zfile").unwrap(),
+        DisplayMode::Z,
+        &s,
+    )
+    .unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(bytes.len(), zfile_out::ZFILE_HEADER_BYTES + 6 * 4);
+    assert_eq!(
+        &bytes[..8],
+        &[0xab, 0x67, 0x08, 0x2f, 3, 0, 2, 0],
+        "magic, 3, 2"
+    );
+    let (w, h, rnp, rnl, depths) = read_zfile(&bytes);
+    assert_eq!((w, h), (3, 2));
+    assert_eq!(rnp, np);
+    assert_eq!(rnl, nl);
+    let want: Vec<f32> = (0..6).map(|p| img.z(p).unwrap()).collect();
+    assert_eq!(depths, want, "row-major from the top, unexposed");
+    assert_eq!(depths[0], FAR_Z);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+
+    // Without matrices, identities.
+    write_display(&img, &path, Driver::ZFile, DisplayMode::Z, &no_dither()).unwrap();
+    let (_, _, rnp, rnl, _) = read_zfile(&std::fs::read(&path).unwrap());
+    let identity: Vec<f32> = (0..16)
+        .map(|k| if k % 5 == 0 { 1.0 } else { 0.0 })
+        .collect();
+    assert_eq!((rnp, rnl), (identity.clone(), identity));
+}
+
+#[test]
+fn zfile_refuses_other_modes_and_huge_images() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("depth.z");
+    let e = write_display(
+        &sample_image(),
+        &path,
+        Driver::ZFile,
+        DisplayMode::Rgbz,
+        &no_dither(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("only mode \"z\""), "{e}");
+    let wide = FloatImage::new(40_000, 1, true);
+    let e = write_display(&wide, &path, Driver::ZFile, DisplayMode::Z, &no_dither()).unwrap_err();
+    assert!(e.to_string().contains("16-bit"), "{e}");
+    assert!(!path.exists());
+}
