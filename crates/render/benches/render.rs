@@ -6,7 +6,11 @@
 //! - `fullframe/threads=N`: one sphere filling a 1920 × 1080 frame, pools of 1 and 2 (the
 //!   SIMD case: one primitive's pieces in parallel).
 //! - `uniform_vs_adaptive/{adaptive,uniform}`: one sphere, the uniform baseline given as many
-//!   u-v points as the adaptive sampler shaded, 1 thread.
+//!   u-v points as the adaptive sampler shaded, 1 thread, with the default hider
+//!   ("hidden"); `uniform_vs_adaptive_zbuffer/…` the same with the thesis's z-buffer
+//!   compositing of object images.
+//! - `hidden_vs_zbuffer/{hidden,zbuffer}` (issue 6): the 10,000 spheres at PixelSamples
+//!   4 × 4 with each hider, 2 threads.
 //!
 //! Before timing, each scene's oversampling factor is printed (points shaded ÷ projected
 //! area ÷ ShadingRate), also against the front-facing area alone, for (a), (b) and the
@@ -126,6 +130,15 @@ fn timed(label: &str, f: impl FnOnce()) {
     );
 }
 
+/// `rib` with `Hider "{hider}"` and the other options `extra` before its world.
+fn with_options(rib: &str, hider: &str, extra: &str) -> String {
+    rib.replacen(
+        "WorldBegin",
+        &format!("Hider \"{hider}\"\n{extra}WorldBegin"),
+        1,
+    )
+}
+
 fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -161,24 +174,44 @@ fn benches(c: &mut Criterion) {
 
     // (c) The same number of shaded points: the uniform grid gets what adaptive shaded.
     let p1 = pool(1);
-    let adaptive = one_sphere("adaptive", 4);
-    let shaded: u64 = p1
-        .install(|| render(dir.path(), &adaptive))
-        .iter()
-        .map(|p| p.sampling.shaded)
-        .sum();
-    let uniform = one_sphere("uniform", shaded);
-    let got: u64 = p1
-        .install(|| render(dir.path(), &uniform))
-        .iter()
-        .map(|p| p.sampling.shaded)
-        .sum();
-    println!("uniform_vs_adaptive: adaptive shaded {shaded}, uniform shaded {got}");
-    let mut g = c.benchmark_group("uniform_vs_adaptive");
-    g.sample_size(20);
-    for (name, rib) in [("adaptive", &adaptive), ("uniform", &uniform)] {
-        timed(&format!("uniform_vs_adaptive/{name}"), || {
-            g.bench_function(name, |b| b.iter(|| p1.install(|| render(dir.path(), rib))));
+    for hider in ["hidden", "zbuffer"] {
+        let adaptive = with_options(&one_sphere("adaptive", 4), hider, "");
+        let shaded: u64 = p1
+            .install(|| render(dir.path(), &adaptive))
+            .iter()
+            .map(|p| p.sampling.shaded)
+            .sum();
+        let uniform = with_options(&one_sphere("uniform", shaded), hider, "");
+        let got: u64 = p1
+            .install(|| render(dir.path(), &uniform))
+            .iter()
+            .map(|p| p.sampling.shaded)
+            .sum();
+        let group = match hider {
+            "hidden" => "uniform_vs_adaptive".to_string(),
+            h => format!("uniform_vs_adaptive_{h}"),
+        };
+        println!("{group}: adaptive shaded {shaded}, uniform shaded {got}");
+        let mut g = c.benchmark_group(&group);
+        g.sample_size(20);
+        for (name, rib) in [("adaptive", &adaptive), ("uniform", &uniform)] {
+            timed(&format!("{group}/{name}"), || {
+                g.bench_function(name, |b| b.iter(|| p1.install(|| render(dir.path(), rib))));
+            });
+        }
+        g.finish();
+    }
+
+    // (d) Issue 6: the hidden hider against the thesis's z-buffer at PixelSamples 4 × 4.
+    let p2 = pool(2);
+    let mut g = c.benchmark_group("hidden_vs_zbuffer");
+    g.sample_size(10);
+    for hider in ["hidden", "zbuffer"] {
+        let rib = with_options(&spheres_10k(), hider, "PixelSamples 4 4\n");
+        timed(&format!("hidden_vs_zbuffer/{hider}"), || {
+            g.bench_function(hider, |b| {
+                b.iter(|| p2.install(|| render(dir.path(), &rib)))
+            });
         });
     }
     g.finish();

@@ -280,11 +280,11 @@ impl Job {
     }
 
     /// Runs this job's sampler over `surface` (its mapping timed).
-    fn sample(
+    pub(crate) fn sample(
         &self,
         surface: &impl PixelSpaceSurface,
         shader: &impl PointShader,
-        sink: &mut ImageSink<'_>,
+        sink: &mut impl PointSink,
         opts: &paps::Options,
         timing: &Timing,
     ) -> Result<paps::Stats, String> {
@@ -301,11 +301,12 @@ impl Job {
         .map_err(|e| e.to_string())
     }
 
-    pub(crate) fn run(&self, frame: &FrameSetup) -> Result<Done, String> {
-        let a = &self.attrs;
+    /// The sampler's options for this job: micro-quads for the hidden hider, points and
+    /// coverage for the thesis's object images.
+    pub(crate) fn paps_options(&self, frame: &FrameSetup, micro_quads: bool) -> paps::Options {
         let (hx, hy) = frame.filter.radius();
-        let opts = paps::Options {
-            shading_rate: f64::from(a.shading_rate),
+        paps::Options {
+            shading_rate: f64::from(self.attrs.shading_rate),
             pixel_samples: frame.pixel_samples,
             frame: frame.size,
             filter_margin: hx.max(hy),
@@ -313,9 +314,16 @@ impl Job {
                 Sampler::FourWay => paps::SplitMode::FourWay,
                 _ => paps::SplitMode::Optimised,
             },
-            one_sided: a.sides == 1,
+            one_sided: self.attrs.sides == 1,
+            micro_quads,
             ..paps::Options::default()
-        };
+        }
+    }
+
+    pub(crate) fn run(&self, frame: &FrameSetup) -> Result<Done, String> {
+        let a = &self.attrs;
+        let (hx, hy) = frame.filter.radius();
+        let opts = self.paps_options(frame, false);
         let nothing = || Done {
             layer: None,
             stats: paps::Stats {
@@ -377,6 +385,49 @@ impl Job {
         })
     }
 
+    /// The shader of one surface of this job (the quadric, or one face: its patch, its
+    /// range of the primitive's (u, v) and its texture coordinates).
+    pub(crate) fn prim_shader<'s>(
+        &'s self,
+        surface: &'s PixelSurface<'s>,
+        vars: &'s PrimVars,
+        (patch, uv_range, texture_coordinates): (
+            Option<&'s geom::BezierPatch>,
+            [f32; 4],
+            [[f32; 2]; 4],
+        ),
+        frame: &'s FrameSetup,
+    ) -> PrimShader<'s> {
+        let spacing = match self.sampler {
+            Sampler::Uniform { points } => {
+                let g = UniformGrid::with_count(points);
+                Spacing::Grid {
+                    du: 1.0 / (g.nu.max(2) - 1) as f32,
+                    dv: 1.0 / (g.nv.max(2) - 1) as f32,
+                }
+            }
+            _ => Spacing::Raster {
+                pixels: f64::from(self.attrs.shading_rate).sqrt() as f32,
+                raster_from_camera: frame.camera.raster_from_camera(),
+            },
+        };
+        PrimShader {
+            geometry: surface,
+            vars,
+            shaders: &self.shaders,
+            spacing,
+            orthographic: matches!(frame.camera.projection(), geom::Projection::Orthographic),
+            clipping: [
+                frame.camera.camera_depth(0.0),
+                frame.camera.camera_depth(1.0),
+            ],
+            texture_coordinates,
+            patch,
+            uv_range,
+            timing: &frame.timing,
+        }
+    }
+
     /// Samples one surface (the quadric, or one face) into an object image of its own;
     /// `None` when it cannot be seen.
     #[allow(clippy::too_many_arguments)]
@@ -399,34 +450,7 @@ impl Job {
         if !opts.may_be_visible(&whole) {
             return Ok(None);
         }
-        let spacing = match self.sampler {
-            Sampler::Uniform { points } => {
-                let g = UniformGrid::with_count(points);
-                Spacing::Grid {
-                    du: 1.0 / (g.nu.max(2) - 1) as f32,
-                    dv: 1.0 / (g.nv.max(2) - 1) as f32,
-                }
-            }
-            _ => Spacing::Raster {
-                pixels: opts.shading_rate.sqrt() as f32,
-                raster_from_camera: frame.camera.raster_from_camera(),
-            },
-        };
-        let shader = PrimShader {
-            geometry: surface,
-            vars,
-            shaders: &self.shaders,
-            spacing,
-            orthographic: matches!(frame.camera.projection(), geom::Projection::Orthographic),
-            clipping: [
-                frame.camera.camera_depth(0.0),
-                frame.camera.camera_depth(1.0),
-            ],
-            texture_coordinates,
-            patch,
-            uv_range,
-            timing: &frame.timing,
-        };
+        let shader = self.prim_shader(surface, vars, (patch, uv_range, texture_coordinates), frame);
         let whole_box = (ctx.clamp)(&whole);
         // Only the default sampler is cut into parts: the four-way mode stays the thesis's
         // (its per-loop table), and the uniform grid is the fixed baseline.
@@ -602,7 +626,7 @@ impl Job {
     /// its points behind the eye map to nothing; each quarter is the exact subpatch
     /// (de Casteljau), its variables restricted to it, so nothing is lost or stretched.
     #[allow(clippy::too_many_arguments)]
-    fn presplit(
+    pub(crate) fn presplit(
         &self,
         face: geom::Face,
         vars: PrimVars,
@@ -652,7 +676,7 @@ impl Job {
 
     /// How far the sampler's bounds are grown: the displacement bound when a displacement
     /// moves points, else 0.
-    fn grown_by(&self) -> f32 {
+    pub(crate) fn grown_by(&self) -> f32 {
         self.displacement_bound
             .filter(|b| *b > 0.0 && self.shaders.displacement.is_some())
             .unwrap_or(0.0)
@@ -662,13 +686,13 @@ impl Job {
 /// Most times a face is cut in four before sampling ([`Job::presplit`]): 16 × 16.
 const MAX_PRESPLIT: u32 = 4;
 /// A face whose projected box is wider (taller) than this many frames is cut.
-const PRESPLIT_FRAMES: f32 = 4.0;
+pub(crate) const PRESPLIT_FRAMES: f32 = 4.0;
 
 /// Faces per task when a primitive's faces are sampled (see [`Job::sample_faces`]).
 const FACES_PER_TASK: usize = 64;
 
 /// The whole u-v square.
-const WHOLE: UvRect = UvRect {
+pub(crate) const WHOLE: UvRect = UvRect {
     u0: 0.0,
     u1: 1.0,
     v0: 0.0,
@@ -686,7 +710,7 @@ struct Setup<'a> {
 
 /// `TextureCoordinates` over a face's own (u, v): the primitive's corners, bilinear, at
 /// the face's range of the primitive's (u, v).
-fn face_texture_coordinates(tc: &[[f32; 2]; 4], uv: [f32; 4]) -> [[f32; 2]; 4] {
+pub(crate) fn face_texture_coordinates(tc: &[[f32; 2]; 4], uv: [f32; 4]) -> [[f32; 2]; 4] {
     let [u0, u1, v0, v1] = uv;
     let at = |u: f32, v: f32| {
         let w = geom::patch::bilinear_weights(u, v);
@@ -697,7 +721,7 @@ fn face_texture_coordinates(tc: &[[f32; 2]; 4], uv: [f32; 4]) -> [[f32; 2]; 4] {
 
 /// Places surfaces in the frame: the primitive's transform, orientation and the camera,
 /// worked out once per primitive (the normal matrix, the culling frustum).
-struct Placer<'a> {
+pub(crate) struct Placer<'a> {
     prototype: PixelSurface<'a>,
 }
 
@@ -706,7 +730,7 @@ static NO_SURFACE: BoxOnly = BoxOnly(geom::Aabb::EMPTY);
 
 impl<'a> Placer<'a> {
     /// `margin`: the filter's reach and a pixel, how far beyond the frame bounds are kept.
-    fn new(a: &Attributes, camera: &'a Camera, origin: (u32, u32), margin: f32) -> Self {
+    pub(crate) fn new(a: &Attributes, camera: &'a Camera, origin: (u32, u32), margin: f32) -> Self {
         let prototype = PixelSurface::new(
             &NO_SURFACE,
             a.object_to_camera,
@@ -718,14 +742,14 @@ impl<'a> Placer<'a> {
         Placer { prototype }
     }
 
-    fn place<'s>(&'s self, surface: &'s (dyn geom::Surface + Sync)) -> PixelSurface<'s> {
+    pub(crate) fn place<'s>(&'s self, surface: &'s (dyn geom::Surface + Sync)) -> PixelSurface<'s> {
         self.prototype.with_surface(surface)
     }
 }
 
 /// A box standing in for a surface where only its bound is asked for (the whole face
 /// set's, before any face is built).
-struct BoxOnly(geom::Aabb);
+pub(crate) struct BoxOnly(pub geom::Aabb);
 
 impl geom::Surface for BoxOnly {
     fn eval_batch(&self, _u: &[f32], _v: &[f32], out: &mut geom::SurfacePoints) {

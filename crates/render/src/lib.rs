@@ -21,6 +21,7 @@
 //! is (0, 0)), so a cropped render is the matching part of the full one, and the files
 //! written have the crop window's size.
 
+mod hidden;
 mod instances;
 mod job;
 mod maketexture;

@@ -7,7 +7,7 @@
 
 use std::path::PathBuf;
 
-use film::{DisplayMode, Driver, Exposure, FloatImage, OutputSettings, Quantize};
+use film::{DisplayMode, Driver, Exposure, FloatImage, OutputSettings, Quantize, ViewMatrices};
 use ri::Options;
 
 /// The file a frame with no `Display` request is written to.
@@ -22,8 +22,20 @@ pub(crate) fn settings(o: &Options) -> Result<OutputSettings, String> {
         exposure: Exposure::new(o.exposure.0, o.exposure.1).map_err(|e| e.to_string())?,
         color: q(&o.quantize_rgba).map_err(|e| format!("Quantize \"rgba\": {e}"))?,
         depth: q(&o.quantize_z).map_err(|e| format!("Quantize \"z\": {e}"))?,
-        matrices: None,
+        matrices: o.camera().ok().map(|c| view_matrices(o, &c)),
     })
+}
+
+/// The zfile header's matrices, world to screen (Np) and world to camera (Nl), laid out
+/// as RenderMan writes matrices: row-major for row vectors, which is glam's column-major
+/// array of the same (column-vector) transform.
+fn view_matrices(o: &Options, camera: &geom::Camera) -> ViewMatrices {
+    let world_to_screen = camera.screen_from_camera_f64() * o.world_to_camera;
+    let f32s = |m: glam::DMat4| m.to_cols_array().map(|v| v as f32);
+    ViewMatrices {
+        world_to_screen: f32s(world_to_screen),
+        world_to_camera: f32s(o.world_to_camera),
+    }
 }
 
 /// Writes `image` to every display of the options. Returns the files written and the

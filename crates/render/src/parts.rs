@@ -240,6 +240,7 @@ pub(crate) fn add_stats(total: &mut paps::Stats, part: &paps::Stats, dropped: u6
     total.forced_leaves += part.forced_leaves;
     total.non_finite += part.non_finite;
     total.coverage_samples += part.coverage_samples;
+    total.quads += part.quads;
     total.front_area += part.front_area;
     total.back_area += part.back_area;
     total.shading_rate = part.shading_rate;

@@ -7,6 +7,9 @@
 //! in stream order, so the image does not depend on the number of threads or on
 //! scheduling: same RIB, same bytes.
 //!
+//! Under `Hider "hidden"` (RenderMan's default) primitives are instead kept until
+//! `WorldEnd` and rendered bucket by bucket ([`crate::hidden`]), with the same guarantee.
+//!
 //! Messages: problems found while rendering (an unknown filter, a primitive type not
 //! rendered yet, a display that cannot be written) are collected as [`Notice`]s with the
 //! location of the request concerned; the caller drains them with
@@ -21,6 +24,7 @@ use film::{FilterKind, FloatImage, Hider, PixelFilter, SceneImage};
 use ri::{Attributes, Options, Primitive, Sink, SinkError};
 use rib::Location;
 
+use crate::hidden::HiddenSetup;
 use crate::instances::{Instances, Prepared};
 use crate::job::{Done, FrameSetup, Job};
 use crate::output;
@@ -74,6 +78,8 @@ impl std::fmt::Display for Notice {
 struct World {
     options: Arc<Options>,
     hider: Hider,
+    /// `Hider "hidden"`: the frame's jobs, kept for the bucket pass at `WorldEnd`.
+    hidden: Option<HiddenFrame>,
     scene: SceneImage,
     jobs: Pipeline<Job, Finished>,
     timing: Arc<Timing>,
@@ -86,6 +92,22 @@ struct World {
     instances: Instances,
     /// The frame's camera (the size of a subdivision mesh on screen sets its levels).
     camera: geom::Camera,
+}
+
+/// A hidden-hider frame being gathered.
+#[derive(Debug)]
+struct HiddenFrame {
+    setup: HiddenSetup,
+    frame: Arc<FrameSetup>,
+    jobs: Vec<Job>,
+}
+
+/// Which hider renders the frame.
+enum HiderChoice {
+    /// The thesis's compositing of object images.
+    Thesis(Hider),
+    /// RenderMan's hidden hider.
+    Hidden,
 }
 
 /// A job back from the pipeline, with its outcome.
@@ -119,6 +141,20 @@ fn texture_memory_kb(options: &Options) -> Option<usize> {
         _ => return None,
     };
     (kb.is_finite() && kb > 0.0).then_some(kb as usize)
+}
+
+/// Turns the image's depths from the thesis's scaled depth (0 at the near plane, 1 at the
+/// far) into camera-space z, which RISpec's depth displays (`"z"`, zfile, shadow maps)
+/// hold; pixels that saw nothing keep [`film::FAR_Z`].
+fn to_camera_depth(image: &mut FloatImage, camera: &geom::Camera) {
+    if !image.has_z() {
+        return;
+    }
+    for p in 0..image.len() {
+        if let Some(z) = image.z(p).filter(|&z| z != film::FAR_Z) {
+            image.set_z(p, camera.camera_depth(z));
+        }
+    }
 }
 
 /// The renderer: give it to `ri::Context::new`.
@@ -232,6 +268,39 @@ impl Renderer {
         }
     }
 
+    /// Renders a hidden-hider frame's jobs, recording their statistics and failures.
+    fn render_hidden(&mut self, hidden: HiddenFrame) -> FloatImage {
+        let HiddenFrame { setup, frame, jobs } = hidden;
+        let outcome = crate::hidden::render(&jobs, &frame, &setup);
+        let mut failed = HashSet::new();
+        for (index, e) in outcome.failures {
+            match jobs.get(index) {
+                Some(job) => {
+                    failed.insert(index);
+                    self.error(
+                        Some(job.location.clone()),
+                        format!("{} not rendered: {e}", job.request),
+                    );
+                }
+                None => self.error(None, format!("a bucket was not rendered: {e}")),
+            }
+        }
+        for (k, (job, stats)) in jobs.iter().zip(outcome.stats).enumerate() {
+            self.rendered += 1;
+            if failed.contains(&k) {
+                continue;
+            }
+            self.stats.push(PrimStats {
+                index: job.index,
+                request: job.request,
+                location: job.location.clone(),
+                sampler: job.sampler.name(),
+                sampling: stats,
+            });
+        }
+        outcome.image
+    }
+
     /// The `Imager` shader over the finished image, before exposure and quantization.
     fn run_imager(&mut self, world: &World, image: &mut FloatImage) {
         let Some(request) = world.options.imager.as_deref() else {
@@ -280,25 +349,18 @@ impl Renderer {
         }
     }
 
-    fn hider_of(&mut self, o: &Options) -> Hider {
+    fn hider_of(&mut self, o: &Options) -> HiderChoice {
         let name = o.hider.0.as_str();
         match Hider::from_name(name) {
-            Some(h) => h,
-            None if name == "hidden" => {
-                self.warn_once(
-                    "hider:hidden",
-                    None,
-                    "Hider \"hidden\" is not implemented yet: rendering with \"zbuffer\"".into(),
-                );
-                Hider::ZBuffer
-            }
+            Some(h) => HiderChoice::Thesis(h),
+            None if name == "hidden" => HiderChoice::Hidden,
             None => {
                 self.warn_once(
                     &format!("hider:{name}"),
                     None,
-                    format!("Hider \"{name}\" is unknown: rendering with \"zbuffer\""),
+                    format!("Hider \"{name}\" is unknown: rendering with \"hidden\""),
                 );
-                Hider::ZBuffer
+                HiderChoice::Hidden
             }
         }
     }
@@ -324,7 +386,7 @@ impl Sink for Renderer {
             );
         }
         let filter = self.filter_of(options);
-        let hider = self.hider_of(options);
+        let choice = self.hider_of(options);
         let frame_camera = camera.clone();
         let frame = Arc::new(FrameSetup {
             camera,
@@ -335,9 +397,25 @@ impl Sink for Renderer {
             timing: Arc::new(Timing::default()),
         });
         let timing = frame.timing.clone();
+        let (hider, hidden) = match choice {
+            HiderChoice::Thesis(h) => (h, None),
+            HiderChoice::Hidden => {
+                let (setup, notes) = crate::hidden::setup_of(options, &frame);
+                for n in notes {
+                    self.warn_once(&n.clone(), None, n);
+                }
+                let hidden = HiddenFrame {
+                    setup,
+                    frame: frame.clone(),
+                    jobs: Vec::new(),
+                };
+                (Hider::ZBuffer, Some(hidden))
+            }
+        };
         self.world = Some(World {
             options: options.clone(),
             hider,
+            hidden,
             scene: SceneImage::new(film::PixelRect::frame(size.0, size.1)),
             jobs: Pipeline::new(self.config.in_flight, move |job: Job| {
                 let r = job.run(&frame);
@@ -421,7 +499,7 @@ impl Sink for Renderer {
         let Some(world) = self.world.as_mut() else {
             return Ok(());
         };
-        let finished = world.jobs.submit(Job {
+        let job = Job {
             index,
             request,
             location: prim.location.clone(),
@@ -431,7 +509,22 @@ impl Sink for Renderer {
             attrs: attrs.clone(),
             sampler,
             displacement_bound,
-        });
+        };
+        if let Some(hidden) = world.hidden.as_mut() {
+            hidden.jobs.push(job);
+            return Ok(());
+        }
+        if job.attrs.matte {
+            self.warn_once(
+                "matte:thesis",
+                Some(job.location.clone()),
+                "Matte is honoured by Hider \"hidden\" only: this primitive is rendered as an ordinary one".into(),
+            );
+        }
+        let Some(world) = self.world.as_mut() else {
+            return Ok(());
+        };
+        let finished = world.jobs.submit(job);
         self.absorb(finished);
         Ok(())
     }
@@ -445,12 +538,16 @@ impl Sink for Renderer {
             let finished = world.jobs.finish();
             self.absorb(finished);
         }
-        let Some(world) = self.world.take() else {
+        let Some(mut world) = self.world.take() else {
             return Ok(());
         };
+        let mut image = match world.hidden.take() {
+            Some(hidden) => self.render_hidden(hidden),
+            None => world.scene.resolve(None),
+        };
+        to_camera_depth(&mut image, &world.camera);
         self.last_time = Some(TimeShares::of(&world.timing, world.clock.elapsed()));
         let o = &world.options;
-        let mut image = world.scene.resolve(None);
         self.run_imager(&world, &mut image);
         if image.is_empty() {
             self.warn(

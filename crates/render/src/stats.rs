@@ -24,7 +24,7 @@ pub struct PrimStats {
 /// The table `--stats` prints: one block per primitive, then totals.
 pub fn format_table(stats: &[PrimStats]) -> String {
     let mut s = String::new();
-    let (mut shaded, mut interp, mut sent, mut area) = (0u64, 0u64, 0u64, 0f64);
+    let (mut shaded, mut interp, mut sent, mut quads, mut area) = (0u64, 0u64, 0u64, 0u64, 0f64);
     let mut required = 0f64;
     for p in stats {
         let st = &p.sampling;
@@ -42,15 +42,17 @@ pub fn format_table(stats: &[PrimStats]) -> String {
             .map_or_else(|| "-".to_owned(), |o| format!("{o:.2}"));
         let _ = writeln!(
             s,
-            "  shaded {}  interpolated {}  sent {}  area {:.1} px²  oversampling {over}",
+            "  shaded {}  interpolated {}  sent {}  quads {}  area {:.1} px²  oversampling {over}",
             st.shaded,
             st.interpolated,
             st.sent,
+            st.quads,
             st.projected_area()
         );
         shaded += st.shaded;
         interp += st.interpolated;
         sent += st.sent;
+        quads += st.quads;
         area += st.projected_area();
         if st.shading_rate > 0.0 {
             required += st.projected_area() / st.shading_rate;
@@ -63,7 +65,7 @@ pub fn format_table(stats: &[PrimStats]) -> String {
     };
     let _ = writeln!(
         s,
-        "total: {} primitives  shaded {shaded}  interpolated {interp}  sent {sent}  area {area:.1} px²  oversampling {over}",
+        "total: {} primitives  shaded {shaded}  interpolated {interp}  sent {sent}  quads {quads}  area {area:.1} px²  oversampling {over}",
         stats.len()
     );
     s

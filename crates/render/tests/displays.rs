@@ -4,8 +4,9 @@
 //! ("+name"), a display without "+" replacing the earlier ones, and `Imager "background"`.
 //!
 //! The scene: a constant-coloured opaque disk in the middle of a 16 × 16 frame, 5 units
-//! away with `Clipping 1 11`, so a covered pixel's depth in 3D pixel space is
-//! (5 − 1) / (11 − 1) = 0.4 and an empty corner is black, transparent and at `FAR_Z`.
+//! away with `Clipping 1 11`, so a covered pixel's depth is its camera-space z, 5 (RISpec's
+//! depth; the thesis's 3D pixel space would say (5 − 1) / (11 − 1) = 0.4), and an empty
+//! corner is black, transparent and at `FAR_Z`.
 
 mod common;
 mod readback;
@@ -86,7 +87,7 @@ fn check_image(img: &FloatImage) {
         assert!((c[k] - want[k]).abs() < 0.02, "centre {c:?}");
     }
     let z = img.z(centre).expect("a z plane");
-    assert!((z - 0.4).abs() < 1e-4, "centre z {z}");
+    assert!((z - 5.0).abs() < 1e-4, "centre z {z}");
     assert_eq!(img.rgba(0), [0.0; 4], "corner");
     assert_eq!(img.z(0), Some(FAR_Z), "corner z");
 }

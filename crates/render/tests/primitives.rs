@@ -47,11 +47,16 @@ fn ortho(body: &str) -> String {
     ortho_sampled(SAMPLES, body)
 }
 
-/// `body` under `Surface "constant"`, in front of the orthographic camera.
+/// `body` under `Surface "constant"`, in front of the orthographic camera, its colours
+/// interpolated smoothly across each micro-polygon (`ShadingInterpolation "smooth"`, so
+/// that a pixel's colour follows the primitive's variables rather than the micro-polygons'
+/// flat colours; see [`assert_field`]).
 fn constant_sampled(samples: u32, body: &str) -> FloatImage {
     render_image(&ortho_sampled(
         samples,
-        &format!("  Surface \"constant\"\n  Translate 0 0 5\n{body}"),
+        &format!(
+            "  Surface \"constant\"\n  ShadingInterpolation \"smooth\"\n  Translate 0 0 5\n{body}"
+        ),
     ))
 }
 
@@ -112,12 +117,12 @@ fn assert_colour(img: &FloatImage, (i, j): (u32, u32), want: [f64; 3], tol: f64,
 
 /// Pixel (i, j) against a smooth colour field `want(x, y)` (camera units) at its centre.
 ///
-/// Why a tolerance that follows the gradient: a pixel's colour is the average of the
-/// shading points in it (thesis ch. 2), which lie on the sampler's lattice, at most half a
-/// pixel apart for `PixelSamples 2 2`. Their mean sits within half a spacing of the pixel
-/// centre on each axis; it is a quarter pixel off exactly when the lattice lines up with the
-/// pixel edges (measured: every colour here is the closed form at (x − ¼, y + ¼) pixels).
-/// The bound is that shift, times 1.5, times the colour's gradient, plus float noise.
+/// Why a tolerance that follows the gradient: under the hidden hider and the box filter of
+/// width 1, a pixel's colour is the mean of its `PixelSamples 2 2` samples, each the
+/// colour interpolated (smooth shading) at its jittered position inside its quarter of the
+/// pixel, so their mean lies within a quarter pixel of the pixel centre on each axis
+/// (about 0.07 typically). The bound is that quarter pixel, times 1.5, times the colour's
+/// gradient, plus float noise.
 fn assert_field(
     img: &FloatImage,
     (i, j): (u32, u32),

@@ -116,11 +116,11 @@ impl Figures {
     }
 }
 
-/// (interior, seam) figures of the α channel.
-fn measure(label: &str, rib: &str) -> (Figures, Figures) {
-    let img = render_image(rib);
-    let (mut interior, mut seam) = (Figures::default(), Figures::default());
+/// The pixels whose square (grown by a quarter pixel) lies inside the silhouette, each
+/// with whether it sees two or more patches (a seam pixel).
+fn classified() -> Vec<(u32, u32, bool)> {
     const K: usize = 7;
+    let mut out = Vec::new();
     for y in 0..SIZE {
         for x in 0..SIZE {
             let mut seen = Vec::new();
@@ -139,15 +139,24 @@ fn measure(label: &str, rib: &str) -> (Figures, Figures) {
                     }
                 }
             }
-            if off {
-                continue;
+            if !off {
+                out.push((x, y, seen.len() > 1));
             }
-            let a = f64::from(common::alpha_at(&img, x, y));
-            if seen.len() == 1 {
-                interior.add(a);
-            } else {
-                seam.add(a);
-            }
+        }
+    }
+    out
+}
+
+/// (interior, seam) figures of the α channel.
+fn measure(label: &str, rib: &str) -> (Figures, Figures) {
+    let img = render_image(rib);
+    let (mut interior, mut seam) = (Figures::default(), Figures::default());
+    for (x, y, on_seam) in classified() {
+        let a = f64::from(common::alpha_at(&img, x, y));
+        if on_seam {
+            seam.add(a);
+        } else {
+            interior.add(a);
         }
     }
     println!(
@@ -225,6 +234,29 @@ fn one_whole_sphere_has_no_seam() {
 fn seam_probe_zbuffer() {
     let (interior, seam) = measure("Hider zbuffer", &scene("zbuffer"));
     check(&interior, &seam, SEAM_ZBUFFER);
+}
+
+#[test]
+fn seam_probe_hidden_is_exactly_white() {
+    // Issue 6: with the hidden hider every pixel inside the silhouette, seam or not, is
+    // exactly white with α 1: samples are resolved across primitives, and each piece's
+    // boundary edges are grown by their chord sag so that abutting pieces never gap.
+    let (interior, seam) = measure("Hider hidden", &scene("hidden"));
+    let img = render_image(&scene("hidden"));
+    let mut wrong = Vec::new();
+    for (x, y, _) in classified() {
+        let p = img.rgba((y * SIZE + x) as usize);
+        if p != [1.0; 4] {
+            wrong.push((x, y, p));
+        }
+    }
+    assert!(
+        wrong.is_empty() && interior.n > 5000 && seam.n > 1000,
+        "{} of {} pixels not exactly white: {:?}",
+        wrong.len(),
+        interior.n + seam.n,
+        &wrong[..wrong.len().min(8)]
+    );
 }
 
 #[test]

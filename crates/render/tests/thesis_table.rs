@@ -12,9 +12,12 @@
 //! With `PixelSamples 1 1` (the sampling rate no finer than `ShadingRate 1`) the table is
 //! the thesis's own, to the piece: 1, 4, 16, …, 16384, 0 and 1, 4, …, 16384, 13280, 0. (The
 //! printed thesis table lacks the 16 row and so numbers the loops one short; 4¹ is followed
-//! by 4³ there.) The appendix RIB sets no PixelSamples, and RenderMan's default 2 × 2 asks
-//! for points half a pixel apart: one more loop of four-way splits (…, 65536, 0 and …,
-//! 65536, 53296, 0; 53296 / 65536 = 0.813 against the thesis's 13280 / 16384 = 0.811).
+//! by 4³ there.) Under the default hider, "hidden", the sampler meets the shading rate only
+//! and the hider takes PixelSamples at its subpixel samples, so the appendix RIB as it
+//! stands gives that same table. Under the thesis's own compositing (`Hider "zbuffer"`),
+//! RenderMan's default `PixelSamples 2 2` asks the sampler for points half a pixel apart:
+//! one more loop of four-way splits (…, 65536, 0 and …, 65536, 53296, 0; 53296 / 65536 =
+//! 0.813 against the thesis's 13280 / 16384 = 0.811).
 
 mod common;
 
@@ -73,9 +76,23 @@ fn fourway_table_has_the_thesis_shape() {
             "patch {}: growing up to the peak {t:?}",
             p.index
         );
-        assert!(p.sampling.shaded > 0 && p.sampling.sent > 0);
+        assert!(p.sampling.shaded > 0 && p.sampling.sent + p.sampling.quads > 0);
     }
     assert!(dir.path().join("donut.tiff").exists());
+}
+
+#[test]
+fn the_thesis_compositing_samples_at_the_default_pixel_samples() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = common::render_in(dir.path(), &donut_rib_with("Hider \"zbuffer\""));
+    let stats = r.stats();
+    println!("{}", render::format_table(stats));
+    let powers: Vec<usize> = (0..9).map(|k| 4usize.pow(k)).collect();
+    let santa: Vec<usize> = powers.iter().copied().chain([0]).collect();
+    let flowers: Vec<usize> = powers.iter().copied().chain([53296, 0]).collect();
+    assert_eq!(stats.len(), 2);
+    assert_eq!(stats[0].sampling.pieces_per_loop, santa, "santa patch");
+    assert_eq!(stats[1].sampling.pieces_per_loop, flowers, "flower patch");
 }
 
 #[test]

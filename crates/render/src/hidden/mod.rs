@@ -1,0 +1,257 @@
+//! The "hidden" hider, RenderMan's default: micro-quads tested against jittered subpixel
+//! samples, bucket by bucket.
+//!
+//! The thesis composites whole object images, so abutting primitives let the background
+//! through along their shared edges (issue 3's seam probe). Here each primitive ends, in
+//! the sampler's micro-quad mode, as screen-space quads with shaded corners; a bucket
+//! (`film::hidden::Bucket`) keeps, per subpixel sample, the nearest opaque fragment and a
+//! list of the transparent ones, composites them front to back and filters the samples
+//! into pixels. A sample on an edge belongs to exactly one quad, and the sampler grows the
+//! edges where neighbouring pieces meet by their chord sag, so shared edges have no gap.
+//!
+//! The frame, REYES-style:
+//! 1. every primitive of the world block is kept until `WorldEnd` (`Renderer`);
+//! 2. each is cut into work items a few buckets across ([`items`]) and each item filed
+//!    under the first bucket row its box reaches;
+//! 3. row by row: the row's items are sampled (in parallel) and their quads filed under
+//!    every bucket they reach ([`route`]); then the row's buckets, now complete, are
+//!    resolved (in parallel) into the image and freed.
+//!
+//! Memory is thus the items' quads that wait for later rows, about a row of buckets, plus
+//! one bucket of samples per thread: bounded for any frame size and PixelSamples.
+//!
+//! Determinism: items are cut and numbered independently of threads; quads reach each
+//! bucket in item order; a bucket resolves ties by insertion order and sorts fragments by
+//! depth; sample positions depend only on the pixel. So the image's bytes do not depend on
+//! the thread count.
+
+pub(crate) mod items;
+mod route;
+mod sampling;
+
+use rayon::prelude::*;
+
+use film::{Bucket, BucketPixels, FloatImage, HiddenSettings, PixelRect, SurfaceFlags};
+
+use crate::hidden::items::{Cutting, Item, items_of};
+use crate::hidden::route::{BucketGrid, Filed};
+use crate::hidden::sampling::QuadCollector;
+use crate::job::{FrameSetup, Job};
+use crate::timing::Part;
+
+/// The default bucket: 32 × 32 pixels (`Option "limits" "bucketsize"`). Larger than
+/// PRMan's 16 × 16 because a bucket here costs a pass over the quads filed under it and
+/// the quads along its border are filed twice; 32 halves that share.
+pub(crate) const DEFAULT_BUCKET: (u32, u32) = (32, 32);
+
+/// The largest work item, in pixels across: a larger primitive or face is cut in u-v
+/// ([`items`]). Fixed rather than a multiple of the bucket size so that the bucket size
+/// changes only how the frame is walked, never the image.
+const ITEM_EXTENT: f32 = 64.0;
+
+/// The hider's settings for a frame.
+#[derive(Debug, Clone)]
+pub(crate) struct HiddenSetup {
+    pub settings: HiddenSettings,
+    pub bucket: (u32, u32),
+}
+
+/// What a hidden-hider frame gives back.
+#[derive(Debug)]
+pub(crate) struct Outcome {
+    pub image: FloatImage,
+    /// Sampling statistics per job, in job order.
+    pub stats: Vec<paps::Stats>,
+    /// Jobs (by index) that failed, with why; each once.
+    pub failures: Vec<(usize, String)>,
+}
+
+/// Renders the frame's jobs with the hidden hider.
+pub(crate) fn render(jobs: &[Job], frame: &FrameSetup, setup: &HiddenSetup) -> Outcome {
+    let (w, h) = frame.size;
+    let (hx, hy) = frame.filter.radius();
+    let (bw, bh) = (setup.bucket.0.max(1), setup.bucket.1.max(1));
+    let cut = Cutting {
+        max_extent: (ITEM_EXTENT, ITEM_EXTENT),
+        frame: (w as f32, h as f32),
+        margin: hx.max(hy),
+        max_cuts: items::MAX_CUTS,
+    };
+    let grid = BucketGrid::new((w, h), (bw, bh), hx.max(hy).ceil() + 1.0);
+    let items: Vec<Item> = jobs
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(i, job)| items_of(i, job, frame, &cut))
+        .collect();
+    let mut by_row: Vec<Vec<usize>> = vec![Vec::new(); grid.rows()];
+    for (k, item) in items.iter().enumerate() {
+        if let Some(r) = grid.first_row(&item.bound) {
+            by_row[r].push(k);
+        }
+    }
+    let mut outcome = Outcome {
+        image: FloatImage::new(w, h, true),
+        stats: jobs
+            .iter()
+            .map(|j| paps::Stats {
+                shading_rate: f64::from(j.attrs.shading_rate),
+                ..paps::Stats::default()
+            })
+            .collect(),
+        failures: Vec::new(),
+    };
+    let mut filed = Filed::new(&grid);
+    let mut failed = vec![false; jobs.len()];
+    for (row, row_items) in by_row.iter().enumerate() {
+        for (k, r) in sample_items(row_items, &items, jobs, frame, &cut) {
+            let job = items[k].job;
+            match r {
+                Ok((sink, st)) => {
+                    crate::parts::add_stats(&mut outcome.stats[job], &st, 0);
+                    filed.file(&sink.quads, job as u32, row);
+                }
+                Err(e) => {
+                    if !std::mem::replace(&mut failed[job], true) {
+                        outcome.failures.push((job, e));
+                    }
+                }
+            }
+        }
+        let row_quads = filed.take_row(row);
+        let resolved = frame.timing.time(Part::Filtering, || {
+            resolve_row(row_quads, row, &grid, jobs, &setup.settings)
+        });
+        for r in resolved {
+            match r {
+                Ok(px) => write_pixels(&mut outcome.image, &px),
+                Err(e) => outcome.failures.push((usize::MAX, e)),
+            }
+        }
+    }
+    outcome
+}
+
+/// What sampling one item gives: its quads and statistics, or why it failed.
+type Sampled = Result<(QuadCollector, paps::Stats), String>;
+
+/// Samples the items `which` (indices into `items`) in parallel; results in that order.
+fn sample_items(
+    which: &[usize],
+    items: &[Item],
+    jobs: &[Job],
+    frame: &FrameSetup,
+    cut: &Cutting,
+) -> Vec<(usize, Sampled)> {
+    which
+        .par_iter()
+        .map(|&k| {
+            let item = &items[k];
+            let mut sink = QuadCollector::default();
+            let r = jobs[item.job].item_quads(&item.target, frame, cut, &mut sink);
+            (k, r.map(|st| (sink, st)))
+        })
+        .collect()
+}
+
+/// Resolves one row of buckets, now complete, in parallel: each bucket's quads inserted
+/// in the order they were filed, then composited and filtered; results left to right.
+fn resolve_row(
+    row_quads: Vec<route::BucketQuads>,
+    row: usize,
+    grid: &BucketGrid,
+    jobs: &[Job],
+    settings: &HiddenSettings,
+) -> Vec<Result<BucketPixels, String>> {
+    row_quads
+        .into_par_iter()
+        .enumerate()
+        .map(|(col, quads)| {
+            let mut bucket =
+                Bucket::new(grid.pixels(col, row), settings).map_err(|e| e.to_string())?;
+            for (job, q) in &quads {
+                bucket
+                    .insert(&route::batch(q), flags_of(&jobs[*job as usize]), *job)
+                    .map_err(|e| e.to_string())?;
+            }
+            Ok(bucket.resolve())
+        })
+        .collect()
+}
+
+/// How the hider treats a job's fragments.
+fn flags_of(job: &Job) -> SurfaceFlags {
+    let a = &job.attrs;
+    SurfaceFlags {
+        matte: a.matte,
+        two_sided: a.sides != 1,
+        smooth: a.shading_interpolation == ri::attributes::ShadingInterpolation::Smooth,
+    }
+}
+
+/// Copies a resolved bucket into the frame's image (depth as the thesis's scaled depth,
+/// [`film::FAR_Z`] where no sample was hit, as the other hiders leave it).
+fn write_pixels(image: &mut FloatImage, px: &BucketPixels) {
+    let PixelRect { x0, y0, x1, .. } = px.rect;
+    let width = image.width() as usize;
+    let bw = (x1 - x0).max(0) as usize;
+    for (k, (rgba, z)) in px.rgba.iter().zip(&px.z).enumerate() {
+        let (x, y) = (x0 as usize + k % bw, y0 as usize + k / bw);
+        let p = y * width + x;
+        image.set_rgba(p, *rgba);
+        image.set_z(p, if z.is_finite() { *z } else { film::FAR_Z });
+    }
+}
+
+/// The default opacity threshold (`Option "limits" "othreshold"`): a fragment at least
+/// this opaque in every channel hides what lies behind it, as in PRMan.
+pub(crate) const DEFAULT_OPACITY_THRESHOLD: [f32; 3] = [0.996; 3];
+
+/// The hider's settings from the options: PixelSamples, the filter, `Option "limits"
+/// "bucketsize"` and `"othreshold"`, and `Hider "hidden" "jitter"` (1, the default,
+/// jitters samples inside their strata; 0 puts them at the centres). Unusable values are
+/// reported (the notes) and replaced by the defaults.
+pub(crate) fn setup_of(o: &ri::Options, frame: &FrameSetup) -> (HiddenSetup, Vec<String>) {
+    let mut notes = Vec::new();
+    let mut bucket = DEFAULT_BUCKET;
+    if let Some(p) = o.user_option("limits", "bucketsize") {
+        let v: Option<Vec<f64>> = match (p.ints(), p.floats()) {
+            (Some(i), _) => Some(i.iter().map(|&x| f64::from(x)).collect()),
+            (_, Some(f)) => Some(f.iter().map(|&x| f64::from(x)).collect()),
+            _ => None,
+        };
+        match v.as_deref() {
+            Some([x, y, ..]) if (1.0..=4096.0).contains(x) && (1.0..=4096.0).contains(y) => {
+                bucket = (*x as u32, *y as u32);
+            }
+            _ => notes.push(
+                "Option \"limits\" \"bucketsize\" needs two sizes from 1 to 4096: using 32 32"
+                    .to_string(),
+            ),
+        }
+    }
+    let mut threshold = DEFAULT_OPACITY_THRESHOLD;
+    if let Some(p) = o.user_option("limits", "othreshold") {
+        match p.floats() {
+            Some([r, g, b, ..]) if [r, g, b].iter().all(|v| (0.0..=1.0).contains(*v)) => {
+                threshold = [*r, *g, *b];
+            }
+            _ => notes.push(
+                "Option \"limits\" \"othreshold\" needs a colour in [0, 1]: using 0.996".into(),
+            ),
+        }
+    }
+    let jitter = match (o.hider.1.ints("jitter"), o.hider.1.floats("jitter")) {
+        (Some([j, ..]), _) => *j != 0,
+        (_, Some([j, ..])) => *j != 0.0,
+        _ => true,
+    };
+    let (px, py) = frame.pixel_samples;
+    let settings = HiddenSettings {
+        pixel_samples: (px.ceil() as u32, py.ceil() as u32),
+        filter: frame.filter.clone(),
+        opacity_threshold: threshold,
+        seed: 0,
+        jitter,
+    };
+    (HiddenSetup { settings, bucket }, notes)
+}

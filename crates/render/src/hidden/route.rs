@@ -1,0 +1,159 @@
+//! Filing micro-quads under the buckets they reach.
+//!
+//! A bucket holds the samples of its pixels and of a margin as wide as the pixel filter
+//! reaches, so a quad near a bucket's border is filed under each neighbour that holds
+//! samples it may cover. Quads are copied (their corners and colours, 164 bytes each):
+//! a bucket then reads one contiguous batch per primitive.
+
+use film::{PixelRect, QuadBatch};
+use paps::SentQuads;
+
+/// The frame's buckets.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BucketGrid {
+    frame: (u32, u32),
+    size: (u32, u32),
+    cols: usize,
+    rows: usize,
+    /// How far beyond its pixels a bucket's samples reach (the filter's radius, rounded
+    /// up, and a pixel): anything this close is filed under it.
+    reach: f32,
+}
+
+impl BucketGrid {
+    pub(crate) fn new(frame: (u32, u32), size: (u32, u32), reach: f32) -> Self {
+        BucketGrid {
+            frame,
+            size,
+            cols: frame.0.div_ceil(size.0) as usize,
+            rows: frame.1.div_ceil(size.1) as usize,
+            reach,
+        }
+    }
+
+    pub(crate) fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// The bucket's own pixels.
+    pub(crate) fn pixels(&self, col: usize, row: usize) -> PixelRect {
+        let (bw, bh) = (self.size.0 as i32, self.size.1 as i32);
+        let (x0, y0) = (col as i32 * bw, row as i32 * bh);
+        PixelRect::new(
+            x0,
+            y0,
+            (x0 + bw).min(self.frame.0 as i32),
+            (y0 + bh).min(self.frame.1 as i32),
+        )
+    }
+
+    /// The buckets (columns, rows, inclusive) whose samples a box may reach; `None` when
+    /// it reaches none (off the frame, or not finite).
+    fn span(&self, b: [f32; 4]) -> Option<([usize; 2], [usize; 2])> {
+        let r = self.reach;
+        let (bw, bh) = (self.size.0 as f32, self.size.1 as f32);
+        let (w, h) = (self.frame.0 as f32, self.frame.1 as f32);
+        if !(b[2] >= -r && b[3] >= -r && b[0] <= w + r && b[1] <= h + r) {
+            return None;
+        }
+        let cell = |v: f32, size: f32, n: usize| ((v / size).floor().max(0.0) as usize).min(n - 1);
+        Some((
+            [cell(b[0] - r, bw, self.cols), cell(b[2] + r, bw, self.cols)],
+            [cell(b[1] - r, bh, self.rows), cell(b[3] + r, bh, self.rows)],
+        ))
+    }
+
+    /// The first row of buckets a work item's box may reach.
+    pub(crate) fn first_row(&self, bound: &[f32; 4]) -> Option<usize> {
+        self.span(*bound).map(|(_, rows)| rows[0])
+    }
+}
+
+/// Quads filed per bucket: runs of one primitive's quads, in the order they were filed.
+pub(crate) type BucketQuads = Vec<(u32, SentQuads)>;
+
+/// Every bucket's filed quads.
+#[derive(Debug)]
+pub(crate) struct Filed {
+    grid: BucketGrid,
+    buckets: Vec<BucketQuads>,
+}
+
+impl Filed {
+    pub(crate) fn new(grid: &BucketGrid) -> Self {
+        Filed {
+            grid: *grid,
+            buckets: (0..grid.cols * grid.rows).map(|_| Vec::new()).collect(),
+        }
+    }
+
+    /// Files every finite quad of `quads` (from primitive `source`) under the buckets it
+    /// may reach, from row `row` on (the rows before are resolved: an item is sampled at
+    /// the first row its box reaches, so its quads reach no earlier one).
+    pub(crate) fn file(&mut self, quads: &SentQuads, source: u32, row: usize) {
+        for k in 0..quads.len() {
+            let Some((cols, rows)) = self.grid.span(quad_box(quads, k)) else {
+                continue;
+            };
+            for r in rows[0].max(row)..=rows[1] {
+                for c in cols[0]..=cols[1] {
+                    let runs = &mut self.buckets[r * self.grid.cols + c];
+                    if runs.last().is_none_or(|(s, _)| *s != source) {
+                        runs.push((source, SentQuads::default()));
+                    }
+                    if let Some((_, q)) = runs.last_mut() {
+                        copy_quad(q, quads, k);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Takes the quads of one row's buckets, left to right, leaving them empty.
+    pub(crate) fn take_row(&mut self, row: usize) -> Vec<BucketQuads> {
+        let cols = self.grid.cols;
+        self.buckets[row * cols..(row + 1) * cols]
+            .iter_mut()
+            .map(std::mem::take)
+            .collect()
+    }
+}
+
+/// A quad's raster box, grown by its largest edge growth; NaN where not finite.
+fn quad_box(q: &SentQuads, k: usize) -> [f32; 4] {
+    let g = q.grow[k].iter().fold(0.0f32, |a, &b| a.max(b));
+    let (xs, ys) = (q.x[k], q.y[k]);
+    let lo = |v: [f32; 4]| v.iter().fold(f32::INFINITY, |a, &b| a.min(b));
+    let hi = |v: [f32; 4]| v.iter().fold(f32::NEG_INFINITY, |a, &b| a.max(b));
+    let b = [lo(xs) - g, lo(ys) - g, hi(xs) + g, hi(ys) + g];
+    if b.iter().all(|v| v.is_finite()) {
+        b
+    } else {
+        [f32::NAN; 4]
+    }
+}
+
+fn copy_quad(to: &mut SentQuads, from: &SentQuads, k: usize) {
+    to.x.push(from.x[k]);
+    to.y.push(from.y[k]);
+    to.z.push(from.z[k]);
+    for c in 0..3 {
+        to.colour[c].push(from.colour[c][k]);
+        to.opacity[c].push(from.opacity[c][k]);
+    }
+    to.front.push(from.front[k]);
+    to.grow.push(from.grow[k]);
+}
+
+/// A run of quads as film's batch.
+pub(crate) fn batch(q: &SentQuads) -> QuadBatch<'_> {
+    QuadBatch {
+        x: &q.x,
+        y: &q.y,
+        z: &q.z,
+        colour: [&q.colour[0], &q.colour[1], &q.colour[2]],
+        opacity: [&q.opacity[0], &q.opacity[1], &q.opacity[2]],
+        front: &q.front,
+        grow: &q.grow,
+    }
+}
