@@ -64,6 +64,7 @@ pub mod measure;
 mod micro;
 pub mod optimised;
 pub mod options;
+mod remnant;
 mod resize;
 mod root;
 mod rows;

@@ -91,11 +91,17 @@ pub(crate) fn edge_sags(p: &[[f32; 2]; 9]) -> [f32; 4] {
     ]
 }
 
+/// The grow of a chord `p q` that is one whole segment of its edge, `m` the surface's
+/// point between them (estimate (a) with `m = 1`, plus the slack; a NaN `m` measures no
+/// sag).
+pub(crate) fn chord_grow(p: [f32; 2], q: [f32; 2], m: [f32; 2]) -> f32 {
+    segment_grow(sag(p, q, m), 1, 0.0, (p, q))
+}
+
 /// The grows of a leaf's edges ab, bd, dc, ca: estimate (a) with one segment per edge.
 pub(crate) fn leaf_grow(p: &[[f32; 2]; 9]) -> [f32; 4] {
-    let s = edge_sags(p);
-    let ends = [(A, B), (B, D), (D, C), (C, A)];
-    std::array::from_fn(|n| segment_grow(s[n], 1, 0.0, (p[ends[n].0], p[ends[n].1])))
+    let edges = [(A, B, H), (B, D, G), (D, C, I), (C, A, E)];
+    edges.map(|(a, b, m)| chord_grow(p[a], p[b], p[m]))
 }
 
 /// The grows of one boundary row of points (a grid's side, in order), one per segment.

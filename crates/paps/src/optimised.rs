@@ -48,9 +48,9 @@
 //!    spacing, so a piece ends when it meets the shading rate and a dice is unrefined
 //!    (`ru = rv = 1`: its lattice is its mapped shading lattice, every point shaded or
 //!    filled along its uneven row). No point or coverage is sent: a dice sends one quad per
-//!    lattice cell, a leaf the quad of its corners, a remnant the quad of the corners that
-//!    map (the others at their mean); boundary edges grow by their chord sag (the crate's
-//!    `micro` module). Ownership does not apply: the ending pieces' cells tile the u-v
+//!    lattice cell, a leaf the quad of its corners, a remnant the polygon of its mapped
+//!    corners and the points where its edges leave what maps (the `remnant` module);
+//!    boundary edges grow by their chord sag (the crate's `micro` module). Ownership does not apply: the ending pieces' cells tile the u-v
 //!    square once, and every dice colours its whole lattice, its far column and row too.
 //!
 //! The rate test here is on edges, `≤` the spacing, not on the diagonals: the shading rate
@@ -76,6 +76,7 @@ use crate::lattice::{self, Dims};
 use crate::measure::{self, A, B, C, D, E, F, G, H, I};
 use crate::micro;
 use crate::options::{Options, Spacings};
+use crate::remnant;
 use crate::resize;
 use crate::root::{root_cells, start};
 use crate::rows;
@@ -260,6 +261,7 @@ fn send_owned_corners(
 /// curve or the eye plane crosses it): its mapped owned corners, and its outline with
 /// every point that maps to nothing moved to the mean of those that do — the part that
 /// maps, roughly, where dropping it whole would lose a band along every trim edge.
+/// (Micro-quad mode sends the exact mapped part instead, see [`remnant`].)
 fn emit_remnant(
     b: &mut SentBatch,
     st: &mut Stats,
@@ -268,17 +270,7 @@ fn emit_remnant(
     mids: &Geo,
     mid: usize,
 ) {
-    let pts: [Point; 9] = std::array::from_fn(|q| {
-        if q < 4 {
-            corners[q]
-        } else {
-            mids.point(mid + q - E)
-        }
-    });
-    if opts.micro_quads {
-        remnant_quad(b, st, opts.one_sided, &pts);
-        return;
-    }
+    let pts = nine_points(corners, mids, mid);
     let one_sided = opts.one_sided;
     let ok = |p: &Point| p.x.is_finite() && p.y.is_finite() && p.z.is_finite();
     let finite: Vec<&Point> = pts.iter().filter(|p| ok(p)).collect();
@@ -306,38 +298,15 @@ fn emit_remnant(
     push_outline(b, st, one_sided, &xy, f);
 }
 
-/// Micro-quad mode's remnant: the quad of its corners a b c d, a corner that maps to
-/// nothing replaced by the mean position and colour of those that do (none when fewer than
-/// three do). Its facing is its centre's where that maps, else its mapped corners'
-/// majority; its edges grow as a leaf's where their ends and midpoint map, by the slack
-/// alone where they do not (nothing is known of the surface there).
-fn remnant_quad(b: &mut SentBatch, st: &mut Stats, one_sided: bool, pts: &[Point; 9]) {
-    let ok = |p: &Point| p.x.is_finite() && p.y.is_finite() && p.z.is_finite();
-    let mapped: Vec<&Point> = pts[..4].iter().filter(|p| ok(p)).collect();
-    if mapped.len() < 3 {
-        return;
-    }
-    let n = mapped.len() as f32;
-    let mut mean = Point {
-        x: mapped.iter().map(|p| p.x).sum::<f32>() / n,
-        y: mapped.iter().map(|p| p.y).sum::<f32>() / n,
-        z: mapped.iter().map(|p| p.z).sum::<f32>() / n,
-        ..Point::default()
-    };
-    mean.ch = std::array::from_fn(|c| mapped.iter().map(|p| p.ch[c]).sum::<f32>() / n);
-    let corner = |q: usize| if ok(&pts[q]) { &pts[q] } else { &mean };
-    let front = if ok(&pts[F]) {
-        pts[F].front
-    } else {
-        2 * mapped.iter().filter(|p| p.front).count() >= mapped.len()
-    };
-    let xy: [[f32; 2]; 9] = std::array::from_fn(|q| pts[q].xy());
-    let quad = micro::of_points(
-        [corner(A), corner(B), corner(C), corner(D)],
-        front,
-        micro::leaf_grow(&xy),
-    );
-    micro::send(&mut b.quads, st, one_sided, &quad);
+/// A piece's corners and the points e f g h i mapped for it (channels unset).
+fn nine_points(corners: &[Point; 4], mids: &Geo, mid: usize) -> [Point; 9] {
+    std::array::from_fn(|q| {
+        if q < 4 {
+            corners[q]
+        } else {
+            mids.point(mid + q - E)
+        }
+    })
 }
 
 /// A piece's outline through its nine points as one coverage sample at `f` (front-facing
@@ -455,6 +424,8 @@ struct Plan<'a> {
     exact: bool,
     /// Dice only, when resized: its sizes should the resized shading lattice fail.
     first: Option<Dims>,
+    /// Remnant in micro-quad mode only: its index in the chunk's trim crossings.
+    trim: usize,
 }
 
 /// A dice's sizes without sampling refinement (micro-quad mode: its sampling lattice is
@@ -525,6 +496,7 @@ fn chunk(
             shade: 0,
             exact: false,
             first: None,
+            trim: 0,
         };
         if opts.may_be_visible(&surface.bound(r)) {
             plan.kind = Kind::NonFinite;
@@ -585,6 +557,16 @@ fn chunk(
             }
             _ => {}
         }
+    }
+    // Micro-quad mode: where the mapped part of each remnant ends along its edges (see
+    // `remnant`), searched for all of them at once.
+    let mut trims = remnant::Crossings::default();
+    if opts.micro_quads {
+        for p in plans.iter_mut().filter(|p| p.kind == Kind::Remnant) {
+            let pts = nine_points(&p.cells.corners(p.k), &mids, p.mid);
+            p.trim = trims.add(&p.cells.rect(p.k), &pts);
+        }
+        trims.run(surface);
     }
     // Step 2 for the dice: only their shading lattices are mapped, in one batch; the
     // sampling lattices are interpolated from them (see `lattice` for why and how exact).
@@ -763,7 +745,13 @@ fn chunk(
             Kind::Remnant => {
                 st.non_finite += 1;
                 let (corners, r) = (cells.corners(k), cells.rect(k));
-                emit_remnant(&mut b, &mut st, (&r, opts), &corners, &mids, p.mid);
+                if opts.micro_quads {
+                    let pts = nine_points(&corners, &mids, p.mid);
+                    let crossings = trims.of(p.trim);
+                    remnant::emit(&mut b.quads, &mut st, opts.one_sided, &pts, &crossings);
+                } else {
+                    emit_remnant(&mut b, &mut st, (&r, opts), &corners, &mids, p.mid);
+                }
             }
             Kind::Leaf { forced } => {
                 let (corners, r) = (cells.corners(k), cells.rect(k));

@@ -450,7 +450,118 @@ fn a_trimmed_square_sends_finite_quads_over_what_maps() {
         assert!(qs.iter().all(|q| q.grow.iter().all(|g| g.is_finite())));
         let total: f64 = qs.iter().map(area).sum();
         let want = size * size * (1.0 - 0.49 / 2.0);
+        // The trim is straight: the remnants' polygons follow it to their crossings'
+        // precision, a small fraction of a pixel over the trim's 79 pixels.
         let band = 0.7 * std::f64::consts::SQRT_2 * size;
-        assert!((total - want).abs() < band, "{mode:?}: {total} vs {want}");
+        assert!(
+            (total - want).abs() < 0.01 * band,
+            "{mode:?}: {total} vs {want}"
+        );
+    }
+}
+
+/// The square with a circle of radius 0.4 about (u, v) = (½, ½) trimmed: `keep_inside`
+/// keeps the disk, otherwise the disk is a hole.
+struct CircleTrim {
+    square: Square,
+    keep_inside: bool,
+}
+
+const TRIM_RADIUS: f64 = 0.4;
+
+impl CircleTrim {
+    /// How far (u, v) lies inside the kept region, in u-v units (negative outside it).
+    fn depth_inside(&self, u: f64, v: f64) -> f64 {
+        let d = TRIM_RADIUS - (u - 0.5).hypot(v - 0.5);
+        if self.keep_inside { d } else { -d }
+    }
+
+    /// The kept area in square pixels.
+    fn kept_area(&self) -> f64 {
+        let disk = std::f64::consts::PI * (TRIM_RADIUS * self.square.size).powi(2);
+        if self.keep_inside {
+            disk
+        } else {
+            self.square.size * self.square.size - disk
+        }
+    }
+}
+
+impl PixelSpaceSurface for CircleTrim {
+    fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
+        let PixelOut { x, y, z, front } = out;
+        self.square.map(u, v, PixelOut { x, y, z, front });
+        for k in 0..u.len() {
+            if self.depth_inside(u[k], v[k]) < 0.0 {
+                x[k] = f32::NAN;
+            }
+        }
+    }
+    fn bound(&self, r: paps::UvRect) -> paps::Bound3 {
+        self.square.bound(r)
+    }
+}
+
+fn circle_trims() -> [CircleTrim; 2] {
+    let square = Square {
+        x0: 10.25,
+        y0: 7.5,
+        size: 50.0,
+    };
+    [true, false].map(|keep_inside| CircleTrim {
+        square,
+        keep_inside,
+    })
+}
+
+/// A circular trim, kept as a disk or cut as a hole: the quads' area is the kept area to
+/// within 0.5 % at shading rate 1 (the remnants follow the circle to their crossings).
+#[test]
+fn a_circular_trim_keeps_its_exact_area() {
+    for t in circle_trims() {
+        let (qs, st) = run(&t, &micro(SplitMode::Optimised, 1.0, (80, 80)));
+        assert!(st.non_finite > 0);
+        let total: f64 = qs.iter().map(area).sum();
+        let want = t.kept_area();
+        assert!(
+            (total - want).abs() < 0.005 * want,
+            "keep inside {}: {total} vs {want}",
+            t.keep_inside
+        );
+        eprintln!(
+            "circular trim, keep inside {}: {total:.2} of {want:.2} px²",
+            t.keep_inside
+        );
+    }
+}
+
+/// Every vertex of the quads of a circular trim maps, sits where the map puts its u-v
+/// (read back from the shader's colours, linear along a remnant's edges) and lies in the
+/// kept region; the remnants' crossings lie on the circle, within 1/64 of a remnant
+/// piece (at most a pixel, 1/50 of the u-v square) of it.
+#[test]
+fn circular_trim_vertices_lie_on_the_kept_side_and_crossings_on_the_circle() {
+    for t in circle_trims() {
+        let (qs, _) = run(&t, &micro(SplitMode::Optimised, 1.0, (80, 80)));
+        let size = t.square.size;
+        let mut on_circle = 0;
+        for q in &qs {
+            for n in 0..4 {
+                let (u, v) = (f64::from(q.colour[0][n]), f64::from(q.colour[1][n]));
+                assert!(q.x[n].is_finite() && q.y[n].is_finite() && q.z[n].is_finite());
+                let want = map_xy(&t.square, u, v);
+                assert!(
+                    (q.x[n] - want[0]).abs() < 1e-3 && (q.y[n] - want[1]).abs() < 1e-3,
+                    "{q:?} corner {n}"
+                );
+                let depth = t.depth_inside(u, v);
+                assert!(depth > -1e-6, "{q:?} corner {n}: {depth} outside");
+                if depth.abs() < 1.0 / size / 64.0 {
+                    on_circle += 1;
+                }
+            }
+        }
+        // The circle is 2π 0.4 50 ≈ 126 pixels long, cut by remnants below a pixel.
+        assert!(on_circle > 200, "{on_circle} vertices on the circle");
     }
 }
