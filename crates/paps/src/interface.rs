@@ -379,6 +379,18 @@ impl SentQuads {
         self.front.clear();
     }
 
+    /// Frees the spare capacity (for quads that are held a while).
+    pub fn shrink_to_fit(&mut self) {
+        for v in [&mut self.x, &mut self.y, &mut self.z, &mut self.grow] {
+            v.shrink_to_fit();
+        }
+        for c in 0..3 {
+            self.colour[c].shrink_to_fit();
+            self.opacity[c].shrink_to_fit();
+        }
+        self.front.shrink_to_fit();
+    }
+
     /// Appends every quad of `other`, keeping order.
     pub fn append(&mut self, other: &mut SentQuads) {
         self.x.append(&mut other.x);

@@ -412,11 +412,17 @@ impl Sink for Renderer {
                 (Hider::ZBuffer, Some(hidden))
             }
         };
+        // The thesis's scene image, only for its hiders (the hidden hider writes its
+        // buckets straight into the frame's image).
+        let scene_rect = match hidden {
+            Some(_) => film::PixelRect::frame(0, 0),
+            None => film::PixelRect::frame(size.0, size.1),
+        };
         self.world = Some(World {
             options: options.clone(),
             hider,
             hidden,
-            scene: SceneImage::new(film::PixelRect::frame(size.0, size.1)),
+            scene: SceneImage::new(scene_rect),
             jobs: Pipeline::new(self.config.in_flight, move |job: Job| {
                 let r = job.run(&frame);
                 (job, r)

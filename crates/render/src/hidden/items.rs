@@ -20,8 +20,9 @@ use paps::{Bound3, UvRect};
 use crate::job::{BoxOnly, FrameSetup, Job, Placer, Shape, WHOLE};
 use crate::sampler::Sampler;
 
-/// Most times an item is cut in four (4096 parts).
-pub(crate) const MAX_CUTS: u32 = 6;
+/// Most times an item is cut in four (about a million parts): enough for an 8K frame's
+/// full-screen primitive to come down to items of [`Cutting::max_extent`].
+pub(crate) const MAX_CUTS: u32 = 10;
 /// Faces per run item.
 pub(crate) const FACES_PER_ITEM: usize = 64;
 

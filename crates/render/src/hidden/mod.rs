@@ -108,7 +108,7 @@ pub(crate) fn render(jobs: &[Job], frame: &FrameSetup, setup: &HiddenSetup) -> O
             match r {
                 Ok((sink, st)) => {
                     crate::parts::add_stats(&mut outcome.stats[job], &st, 0);
-                    filed.file(&sink.quads, job as u32, row);
+                    filed.file(std::sync::Arc::new(sink.quads), job as u32, row);
                 }
                 Err(e) => {
                     if !std::mem::replace(&mut failed[job], true) {
@@ -148,6 +148,8 @@ fn sample_items(
             let item = &items[k];
             let mut sink = QuadCollector::default();
             let r = jobs[item.job].item_quads(&item.target, frame, cut, &mut sink);
+            // Held until the item's last bucket row: no spare capacity.
+            sink.quads.shrink_to_fit();
             (k, r.map(|st| (sink, st)))
         })
         .collect()
@@ -168,9 +170,11 @@ fn resolve_row(
         .map(|(col, quads)| {
             let mut bucket =
                 Bucket::new(grid.pixels(col, row), settings).map_err(|e| e.to_string())?;
-            for (job, q) in &quads {
+            let mut run = paps::SentQuads::default();
+            for (job, item_quads, ks) in &quads {
+                route::gather(&mut run, item_quads, ks);
                 bucket
-                    .insert(&route::batch(q), flags_of(&jobs[*job as usize]), *job)
+                    .insert(&route::batch(&run), flags_of(&jobs[*job as usize]), *job)
                     .map_err(|e| e.to_string())?;
             }
             Ok(bucket.resolve())

@@ -2,8 +2,13 @@
 //!
 //! A bucket holds the samples of its pixels and of a margin as wide as the pixel filter
 //! reaches, so a quad near a bucket's border is filed under each neighbour that holds
-//! samples it may cover. Quads are copied (their corners and colours, 164 bytes each):
-//! a bucket then reads one contiguous batch per primitive.
+//! samples it may cover. An item's quads are kept once, shared (`Arc`) by the buckets
+//! that file them, each filing only the indices of the quads it needs (4 bytes a quad
+//! rather than a 164-byte copy); the quads are freed when the item's last bucket is done.
+//! A bucket gathers its quads into one contiguous batch per item as it is resolved, on
+//! the resolving thread.
+
+use std::sync::Arc;
 
 use film::{PixelRect, QuadBatch};
 use paps::SentQuads;
@@ -69,8 +74,12 @@ impl BucketGrid {
     }
 }
 
-/// Quads filed per bucket: runs of one primitive's quads, in the order they were filed.
-pub(crate) type BucketQuads = Vec<(u32, SentQuads)>;
+/// One item's quads filed under a bucket: the primitive, the item's quads, and the
+/// indices of those that reach the bucket.
+pub(crate) type FiledRun = (u32, Arc<SentQuads>, Vec<u32>);
+
+/// Quads filed per bucket, in the order they were filed.
+pub(crate) type BucketQuads = Vec<FiledRun>;
 
 /// Every bucket's filed quads.
 #[derive(Debug)]
@@ -90,21 +99,30 @@ impl Filed {
     /// Files every finite quad of `quads` (from primitive `source`) under the buckets it
     /// may reach, from row `row` on (the rows before are resolved: an item is sampled at
     /// the first row its box reaches, so its quads reach no earlier one).
-    pub(crate) fn file(&mut self, quads: &SentQuads, source: u32, row: usize) {
+    pub(crate) fn file(&mut self, quads: Arc<SentQuads>, source: u32, row: usize) {
+        let mut touched: Vec<usize> = Vec::new();
         for k in 0..quads.len() {
-            let Some((cols, rows)) = self.grid.span(quad_box(quads, k)) else {
+            let Some((cols, rows)) = self.grid.span(quad_box(&quads, k)) else {
                 continue;
             };
             for r in rows[0].max(row)..=rows[1] {
                 for c in cols[0]..=cols[1] {
-                    let runs = &mut self.buckets[r * self.grid.cols + c];
-                    if runs.last().is_none_or(|(s, _)| *s != source) {
-                        runs.push((source, SentQuads::default()));
+                    let b = r * self.grid.cols + c;
+                    let runs = &mut self.buckets[b];
+                    let fresh = runs.last().is_none_or(|(_, q, _)| !Arc::ptr_eq(q, &quads));
+                    if fresh {
+                        runs.push((source, quads.clone(), Vec::new()));
+                        touched.push(b);
                     }
-                    if let Some((_, q)) = runs.last_mut() {
-                        copy_quad(q, quads, k);
+                    if let Some((_, _, ks)) = runs.last_mut() {
+                        ks.push(k as u32);
                     }
                 }
+            }
+        }
+        for b in touched {
+            if let Some((_, _, ks)) = self.buckets[b].last_mut() {
+                ks.shrink_to_fit();
             }
         }
     }
@@ -116,6 +134,14 @@ impl Filed {
             .iter_mut()
             .map(std::mem::take)
             .collect()
+    }
+}
+
+/// Gathers the quads `ks` of `from` into `to` (cleared first), contiguous for film.
+pub(crate) fn gather(to: &mut SentQuads, from: &SentQuads, ks: &[u32]) {
+    to.clear();
+    for &k in ks {
+        copy_quad(to, from, k as usize);
     }
 }
 
