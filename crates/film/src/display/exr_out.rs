@@ -21,13 +21,13 @@ pub(super) fn write(
     s: &OutputSettings,
 ) -> Result<()> {
     let channels = mode.channels();
-    let v = values(image, channels, s, true, None);
-    let n = channels.len();
     let list: Vec<AnyChannel<FlatSamples>> = channels
         .iter()
-        .enumerate()
-        .map(|(k, ch)| {
-            let plane: Vec<f32> = v.iter().skip(k).step_by(n).map(|&x| x as f32).collect();
+        .map(|ch| {
+            let one = std::slice::from_ref(ch);
+            let plane: Vec<f32> = values(image, one, s, true, None)
+                .map(|x| x as f32)
+                .collect();
             AnyChannel::new(ch.exr_name(), FlatSamples::F32(plane))
         })
         .collect();

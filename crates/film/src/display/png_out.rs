@@ -63,10 +63,9 @@ pub(super) fn write(
         _ => png::ColorType::Rgba,
     };
     let bytes: Vec<u8> = match kind {
-        SampleKind::U8 => v.iter().map(|&x| to_int::<u8>(x, kind)).collect(),
+        SampleKind::U8 => v.map(|x| to_int::<u8>(x, kind)).collect(),
         _ => v
-            .iter()
-            .flat_map(|&x| to_int::<u16>(x, SampleKind::U16).to_be_bytes())
+            .flat_map(|x| to_int::<u16>(x, SampleKind::U16).to_be_bytes())
             .collect(),
     };
     let (w, h) = (image.width(), image.height());

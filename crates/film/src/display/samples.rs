@@ -52,32 +52,32 @@ pub(super) fn quantize_for(channel: Channel, s: &OutputSettings) -> Quantize {
 /// Interleaved values, pixel by pixel, channel by channel. With `float`, values are the
 /// exposed floats; otherwise each is quantized by its channel's `Quantize` (or by `force`
 /// when given, for drivers that cannot store what was asked).
-pub(super) fn values(
-    image: &FloatImage,
-    channels: &[Channel],
-    s: &OutputSettings,
+pub(super) fn values<'a>(
+    image: &'a FloatImage,
+    channels: &'a [Channel],
+    s: &'a OutputSettings,
     float: bool,
     force: Option<Quantize>,
-) -> Vec<f64> {
+) -> impl Iterator<Item = f64> + 'a {
+    // An iterator, not a vector: an 8K frame's samples as f64 would take a gigabyte
+    // beside the image; each driver collects them straight into its own sample type.
     let w = image.width().max(1);
-    let mut out = Vec::with_capacity(image.len() * channels.len());
-    for p in 0..image.len() {
+    (0..image.len()).flat_map(move |p| {
         let (x, y) = ((p as u32) % w, (p as u32) / w);
-        for (k, &ch) in channels.iter().enumerate() {
+        channels.iter().enumerate().map(move |(k, &ch)| {
             let mut v = image.channel(p, ch);
             if matches!(ch, Channel::R | Channel::G | Channel::B) {
                 v = s.exposure.apply(v);
             }
-            out.push(if float {
+            if float {
                 f64::from(v)
             } else {
                 force
                     .unwrap_or_else(|| quantize_for(ch, s))
                     .apply(v, x, y, k as u32)
-            });
-        }
-    }
-    out
+            }
+        })
+    })
 }
 
 /// Clamps to the storage range and converts.

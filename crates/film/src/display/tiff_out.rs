@@ -109,7 +109,7 @@ pub(super) fn write(
             path.display()
         ));
     }
-    let v = values(image, channels, s, kind == SampleKind::F32, None);
+    let float = kind == SampleKind::F32;
     let (w, h) = (image.width(), image.height());
     let extra = extra_samples(mode);
     let n = channels.len();
@@ -117,7 +117,9 @@ pub(super) fn write(
     write_atomically(path, |out| {
         macro_rules! go {
             ($t:ty, $conv:expr, $g1:ident, $g2:ident, $r3:ident, $r4:ident, $r5:ident) => {{
-                let data: Vec<$t> = v.iter().map(|&x| $conv(x)).collect();
+                let data: Vec<$t> = values(image, channels, s, float, None)
+                    .map(|x| $conv(x))
+                    .collect();
                 match (gray, n) {
                     (true, 1) => encode::<$g1, _>(out, w, h, &data, extra),
                     (true, _) => encode::<$g2, _>(out, w, h, &data, extra),

@@ -54,6 +54,9 @@ const ITEM_EXTENT: f32 = 64.0;
 pub(crate) struct HiddenSetup {
     pub settings: HiddenSettings,
     pub bucket: (u32, u32),
+    /// Whether a display asks for depth: the frame's image then has a z plane (at 8K it
+    /// is 133 MB, so it is not made for nothing).
+    pub depth: bool,
 }
 
 /// What a hidden-hider frame gives back.
@@ -90,7 +93,7 @@ pub(crate) fn render(jobs: &[Job], frame: &FrameSetup, setup: &HiddenSetup) -> O
         }
     }
     let mut outcome = Outcome {
-        image: FloatImage::new(w, h, true),
+        image: FloatImage::new(w, h, setup.depth),
         stats: jobs
             .iter()
             .map(|j| paps::Stats {
@@ -202,7 +205,9 @@ fn write_pixels(image: &mut FloatImage, px: &BucketPixels) {
         let (x, y) = (x0 as usize + k % bw, y0 as usize + k / bw);
         let p = y * width + x;
         image.set_rgba(p, *rgba);
-        image.set_z(p, if z.is_finite() { *z } else { film::FAR_Z });
+        if image.has_z() {
+            image.set_z(p, if z.is_finite() { *z } else { film::FAR_Z });
+        }
     }
 }
 
@@ -257,5 +262,16 @@ pub(crate) fn setup_of(o: &ri::Options, frame: &FrameSetup) -> (HiddenSetup, Vec
         seed: 0,
         jitter,
     };
-    (HiddenSetup { settings, bucket }, notes)
+    let depth = o
+        .displays
+        .iter()
+        .any(|d| film::DisplayMode::from_name(&d.mode).is_ok_and(film::DisplayMode::has_z));
+    (
+        HiddenSetup {
+            settings,
+            bucket,
+            depth,
+        },
+        notes,
+    )
 }
