@@ -379,6 +379,19 @@ impl SentQuads {
         self.front.clear();
     }
 
+    /// Appends a copy of every quad of `other`, keeping order.
+    pub fn extend_from(&mut self, other: &SentQuads) {
+        self.x.extend_from_slice(&other.x);
+        self.y.extend_from_slice(&other.y);
+        self.z.extend_from_slice(&other.z);
+        for c in 0..3 {
+            self.colour[c].extend_from_slice(&other.colour[c]);
+            self.opacity[c].extend_from_slice(&other.opacity[c]);
+        }
+        self.front.extend_from_slice(&other.front);
+        self.grow.extend_from_slice(&other.grow);
+    }
+
     /// Frees the spare capacity (for quads that are held a while).
     pub fn shrink_to_fit(&mut self) {
         for v in [&mut self.x, &mut self.y, &mut self.z, &mut self.grow] {

@@ -219,15 +219,9 @@ impl Job {
         // The primitive's image covers every part's box (each part's box is its own
         // conservative bound, not always inside the whole's).
         let boxes: Vec<[f32; 4]> = grid.iter().map(|p| clamp(&surface.bound(p.rect))).collect();
-        let mut all = clamp(&surface.bound(whole));
-        for b in &boxes {
-            all = [
-                all[0].min(b[0]),
-                all[1].min(b[1]),
-                all[2].max(b[2]),
-                all[3].max(b[3]),
-            ];
-        }
+        let all = boxes
+            .iter()
+            .fold(clamp(&surface.bound(whole)), |a, b| union_box(a, *b));
         let image = new_image(all)?;
         let stats = paps::Stats {
             shading_rate: opts.shading_rate,
@@ -557,15 +551,7 @@ impl Job {
                 fb[2].min(whole_box[2]),
                 fb[3].min(whole_box[3]),
             ];
-            run_box = Some(match run_box {
-                None => fb,
-                Some(r) => [
-                    r[0].min(fb[0]),
-                    r[1].min(fb[1]),
-                    r[2].max(fb[2]),
-                    r[3].max(fb[3]),
-                ],
-            });
+            run_box = Some(run_box.map_or(fb, |r| union_box(r, fb)));
             let vars = self.data.for_face(&face, refined);
             self.presplit(face, vars, b, placer, ctx.opts, 0, &mut seen);
         }
@@ -706,6 +692,16 @@ struct Setup<'a> {
     opts: &'a paps::Options,
     clamp: &'a (dyn Fn(&Bound3) -> [f32; 4] + Sync),
     new_image: &'a (dyn Fn([f32; 4]) -> Result<ObjectImage, String> + Sync),
+}
+
+/// The smallest raster box `[x0, y0, x1, y1]` holding both.
+pub(crate) fn union_box(a: [f32; 4], b: [f32; 4]) -> [f32; 4] {
+    [
+        a[0].min(b[0]),
+        a[1].min(b[1]),
+        a[2].max(b[2]),
+        a[3].max(b[3]),
+    ]
 }
 
 /// `TextureCoordinates` over a face's own (u, v): the primitive's corners, bilinear, at

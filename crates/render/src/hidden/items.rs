@@ -17,7 +17,7 @@ use std::ops::Range;
 use geom::FaceSet;
 use paps::{Bound3, UvRect};
 
-use crate::job::{BoxOnly, FrameSetup, Job, Placer, Shape, WHOLE};
+use crate::job::{BoxOnly, FrameSetup, Job, Placer, Shape, WHOLE, union_box};
 use crate::sampler::Sampler;
 
 /// Most times an item is cut in four (about a million parts): enough for an 8K frame's
@@ -168,15 +168,7 @@ fn run_items(
             continue;
         }
         let fb = cut.clip(&b);
-        run_box = Some(match run_box {
-            None => fb,
-            Some(r) => [
-                r[0].min(fb[0]),
-                r[1].min(fb[1]),
-                r[2].max(fb[2]),
-                r[3].max(fb[3]),
-            ],
-        });
+        run_box = Some(run_box.map_or(fb, |r| union_box(r, fb)));
     }
     let mut out = Vec::with_capacity(large.len() + 1);
     if let Some(bound) = run_box {

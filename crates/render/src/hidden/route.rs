@@ -141,7 +141,7 @@ impl Filed {
 pub(crate) fn gather(to: &mut SentQuads, from: &SentQuads, ks: &[u32]) {
     to.clear();
     for &k in ks {
-        copy_quad(to, from, k as usize);
+        to.push(&from.get(k as usize));
     }
 }
 
@@ -157,18 +157,6 @@ fn quad_box(q: &SentQuads, k: usize) -> [f32; 4] {
     } else {
         [f32::NAN; 4]
     }
-}
-
-fn copy_quad(to: &mut SentQuads, from: &SentQuads, k: usize) {
-    to.x.push(from.x[k]);
-    to.y.push(from.y[k]);
-    to.z.push(from.z[k]);
-    for c in 0..3 {
-        to.colour[c].push(from.colour[c][k]);
-        to.opacity[c].push(from.opacity[c][k]);
-    }
-    to.front.push(from.front[k]);
-    to.grow.push(from.grow[k]);
 }
 
 /// A run of quads as film's batch.

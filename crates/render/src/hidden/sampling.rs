@@ -22,16 +22,7 @@ pub(crate) struct QuadCollector {
 
 impl PointSink for QuadCollector {
     fn receive(&mut self, batch: &SentBatch) {
-        let (from, to) = (&batch.quads, &mut self.quads);
-        to.x.extend_from_slice(&from.x);
-        to.y.extend_from_slice(&from.y);
-        to.z.extend_from_slice(&from.z);
-        for c in 0..3 {
-            to.colour[c].extend_from_slice(&from.colour[c]);
-            to.opacity[c].extend_from_slice(&from.opacity[c]);
-        }
-        to.front.extend_from_slice(&from.front);
-        to.grow.extend_from_slice(&from.grow);
+        self.quads.extend_from(&batch.quads);
     }
 }
 
