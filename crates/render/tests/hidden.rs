@@ -342,3 +342,24 @@ fn a_zfile_holds_the_depths_and_the_camera() {
         assert!((z - 5.0).abs() < 1e-4, "pixel {p}: {z}");
     }
 }
+
+#[test]
+fn tiny_spheres_cover_their_analytic_area() {
+    // 64 spheres of radius 0.12 on an orthographic 64-pixel screen of ±2: 1.92 px each,
+    // a handful of shading points around: their micro-quads must still follow the
+    // silhouette, so the summed α is 64 π r² within 2%.
+    let mut world = String::from("Surface \"constant\"\n");
+    for k in 0..64 {
+        let (x, y) = (f64::from(k % 8) * 0.5 - 1.75, f64::from(k / 8) * 0.5 - 1.75);
+        world.push_str(&format!(
+            "AttributeBegin\n  Translate {x} {y} 5\n  Sphere 0.12 -0.12 0.12 360\nAttributeEnd\n"
+        ));
+    }
+    let options = format!("{PLANE_OPTIONS}\nScreenWindow -2 2 -2 2");
+    let img = render_image(&frame(64, &options, &world));
+    let r = 0.12 * 16.0;
+    let want = 64.0 * std::f64::consts::PI * r * r;
+    let got = common::alpha_sum(&img);
+    println!("64 spheres of radius {r} px: summed alpha {got:.2}, analytic {want:.2}");
+    assert!((got - want).abs() < 0.02 * want, "{got} against {want}");
+}

@@ -105,8 +105,15 @@ pub(crate) fn render(jobs: &[Job], frame: &FrameSetup, setup: &HiddenSetup) -> O
     };
     let mut filed = Filed::new(&grid);
     let mut failed = vec![false; jobs.len()];
-    for (row, row_items) in by_row.iter().enumerate() {
-        for (k, r) in sample_items(row_items, &items, jobs, frame, &cut) {
+    let sample = |row: usize| match by_row.get(row) {
+        Some(which) => sample_items(which, &items, jobs, frame, &cut),
+        None => Vec::new(),
+    };
+    // Row r's buckets are resolved while the items first reaching row r + 1 are sampled
+    // (one pool, work stolen both ways): no barrier between the two kinds of work.
+    let mut sampled = sample(0);
+    for row in 0..grid.rows() {
+        for (k, r) in sampled {
             let job = items[k].job;
             match r {
                 Ok((sink, st)) => {
@@ -121,9 +128,19 @@ pub(crate) fn render(jobs: &[Job], frame: &FrameSetup, setup: &HiddenSetup) -> O
             }
         }
         let row_quads = filed.take_row(row);
-        let resolved = frame.timing.time(Part::Filtering, || {
-            resolve_row(row_quads, row, &grid, jobs, &setup.settings)
-        });
+        let (resolved, next) = rayon::join(
+            || {
+                resolve_row(
+                    row_quads,
+                    row,
+                    &grid,
+                    jobs,
+                    (&setup.settings, &frame.timing),
+                )
+            },
+            || sample(row + 1),
+        );
+        sampled = next;
         for r in resolved {
             match r {
                 Ok(px) => write_pixels(&mut outcome.image, &px),
@@ -165,22 +182,24 @@ fn resolve_row(
     row: usize,
     grid: &BucketGrid,
     jobs: &[Job],
-    settings: &HiddenSettings,
+    (settings, timing): (&HiddenSettings, &crate::timing::Timing),
 ) -> Vec<Result<BucketPixels, String>> {
     row_quads
         .into_par_iter()
         .enumerate()
         .map(|(col, quads)| {
-            let mut bucket =
-                Bucket::new(grid.pixels(col, row), settings).map_err(|e| e.to_string())?;
-            let mut run = paps::SentQuads::default();
-            for (job, item_quads, ks) in &quads {
-                route::gather(&mut run, item_quads, ks);
-                bucket
-                    .insert(&route::batch(&run), flags_of(&jobs[*job as usize]), *job)
-                    .map_err(|e| e.to_string())?;
-            }
-            Ok(bucket.resolve())
+            timing.time(Part::Filtering, || {
+                let mut bucket =
+                    Bucket::new(grid.pixels(col, row), settings).map_err(|e| e.to_string())?;
+                let mut run = paps::SentQuads::default();
+                for (job, item_quads, ks) in &quads {
+                    route::gather(&mut run, item_quads, ks);
+                    bucket
+                        .insert(&route::batch(&run), flags_of(&jobs[*job as usize]), *job)
+                        .map_err(|e| e.to_string())?;
+                }
+                Ok(bucket.resolve())
+            })
         })
         .collect()
 }
