@@ -353,7 +353,8 @@ impl Renderer {
         let name = o.hider.0.as_str();
         match Hider::from_name(name) {
             Some(h) => HiderChoice::Thesis(h),
-            None if name == "hidden" => HiderChoice::Hidden,
+            // "stochastic" is PRMan's later name for the same hider (Aqsis's scenes use it).
+            None if name == "hidden" || name == "stochastic" => HiderChoice::Hidden,
             None => {
                 self.warn_once(
                     &format!("hider:{name}"),

@@ -1,4 +1,4 @@
-//! Paint vs zbuffer on two overlapping opaque disks: the near red one first, then the far
+//! Paint vs zbuffer (and hidden) on two overlapping opaque disks: the near red one first, then the far
 //! green one. "paint" puts the later (green) over; "zbuffer" keeps the nearer (red).
 //! Coverage is exact (box 1×1) but for hairline T-junction cracks between leaves of
 //! different sizes along the disks' curved u-lines (under 1% of a pixel here).
@@ -46,4 +46,21 @@ fn paint_follows_stream_order_zbuffer_follows_depth() {
         assert!(img.rgba(16 * 32 + 9)[0] > 0.98);
         assert!(img.rgba(16 * 32 + 23)[1] > 0.98);
     }
+}
+
+#[test]
+fn hidden_and_its_alias_follow_depth() {
+    // "hidden", the default, resolves by depth per sample; "stochastic" (PRMan's later
+    // name for it) is the same hider, so the same image.
+    let p = 16 * 32 + 16;
+    let hidden = render_image(&scene("hidden"));
+    let h = hidden.rgba(p);
+    assert!(h[0] > 0.98 && h[1] < 0.02, "hidden: {h:?}");
+    let alias = render_image(&scene("stochastic"));
+    assert_eq!(
+        (0..hidden.len())
+            .map(|k| hidden.rgba(k))
+            .collect::<Vec<_>>(),
+        (0..alias.len()).map(|k| alias.rgba(k)).collect::<Vec<_>>()
+    );
 }
