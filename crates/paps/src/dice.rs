@@ -32,6 +32,8 @@ pub(crate) struct DiceScratch {
     frac: Vec<f32>,
     /// Micro-quad mode: the grows of the lattice's boundary segments.
     grow: GridGrow,
+    /// Micro-quad mode, a refined dice: its whole lattice's colours, channel-major.
+    lattice: [Vec<f32>; CHANNELS],
 }
 
 /// One piece diced into a lattice, with where its data lie in the chunk's batches.
@@ -113,10 +115,55 @@ impl Dice {
         }
     }
 
-    /// Micro-quad mode's Step 6 for a dice whose sampling lattice is its shading lattice
-    /// (`ru = rv = 1`, see [`crate::micro`]): colours the lattice and sends one quad per
-    /// cell, its facing its corners' majority, its boundary edges grown and its interior
-    /// edges (shared exactly with the next cell) not.
+    /// Sets `sc.frac` to the fractions `j / ru` of the sampling columns inside one shading
+    /// cell, as [`Dice::colour_row`] reads them.
+    fn fractions(&self, sc: &mut DiceScratch) {
+        let ru = self.d.ru;
+        sc.frac.clear();
+        sc.frac.extend((0..ru).map(|j| j as f32 / ru as f32));
+    }
+
+    /// Colours sampling row `l` of the lattice into `sc.out` (channel-major, all `nu + 1`
+    /// columns) from the coloured shading lattice `sc.grid`, after [`Dice::fractions`]:
+    /// at the shading columns a shading row itself where the sampling row lies on one
+    /// (exact), else linear between two; then linear along the row within each shading
+    /// cell (the far column is the last shading column itself).
+    fn colour_row(&self, l: u32, sc: &mut DiceScratch) {
+        let Dims { nu, nv, ru, rv } = self.d;
+        let (mu, mv) = (nu / ru, nv / rv);
+        let gw = (mu + 1) as usize;
+        let ll = (l / rv).min(mv - 1);
+        let j = l - ll * rv;
+        let t = j as f32 / rv as f32;
+        let (top, bottom) = ((ll as usize) * gw, (ll as usize + 1) * gw);
+        for c in 0..CHANNELS {
+            let g = &sc.grid[c];
+            let row = &mut sc.row[c];
+            row.clear();
+            if j == 0 {
+                row.extend_from_slice(&g[top..top + gw]);
+            } else if l == nv {
+                row.extend_from_slice(&g[bottom..bottom + gw]);
+            } else {
+                row.extend(
+                    g[top..top + gw]
+                        .iter()
+                        .zip(&g[bottom..bottom + gw])
+                        .map(|(&a, &z)| a + (z - a) * t),
+                );
+            }
+            let out = &mut sc.out[c];
+            out.clear();
+            lattice::lerp_row(row, &sc.frac, out);
+        }
+    }
+
+    /// Micro-quad mode's Step 6 for a dice (see [`crate::micro`]): colours its lattice and
+    /// sends one quad per lattice cell, its facing its corners' majority, its boundary
+    /// edges grown and its interior edges (shared exactly with the next cell) not. An
+    /// unrefined dice (`ru = rv = 1`) is its shading lattice; a refined one (its chords
+    /// sag) has its lattice mapped exactly and coloured bilinearly within each shading
+    /// cell, as [`Dice::emit`] colours it.
     pub(crate) fn emit_quads(
         &self,
         lat: &Geo,
@@ -125,15 +172,26 @@ impl Dice {
         b: &mut SentBatch,
         st: &mut Stats,
     ) {
-        debug_assert!(
-            self.d.ru == 1 && self.d.rv == 1,
-            "micro-quad dice are unrefined"
-        );
         self.colour_grid(colours, sc, st);
+        let refined = self.d.ru > 1 || self.d.rv > 1;
+        if refined {
+            self.fractions(sc);
+            for c in sc.lattice.iter_mut() {
+                c.clear();
+            }
+            for l in 0..=self.d.nv {
+                self.colour_row(l, sc);
+                for (c, out) in sc.lattice.iter_mut().zip(&sc.out) {
+                    c.extend_from_slice(out);
+                }
+            }
+            st.interpolated += (self.d.lattice_points() - self.d.shading_points()) as u64;
+        }
         let (nu, nv) = (self.d.nu as usize, self.d.nv as usize);
         let w = nu + 1;
         let xy = |n: usize| [lat.x[self.lat + n], lat.y[self.lat + n]];
         sc.grow.measure(|k, l| xy(l * w + k), (nu, nv), self.sags);
+        let colour = if refined { &sc.lattice } else { &sc.grid };
         for l in 0..nv {
             for k in 0..nu {
                 let g = [
@@ -147,8 +205,8 @@ impl Dice {
                     x: n.map(|n| lat.x[n]),
                     y: n.map(|n| lat.y[n]),
                     z: n.map(|n| lat.z[n]),
-                    colour: std::array::from_fn(|c| g.map(|g| sc.grid[c][g])),
-                    opacity: std::array::from_fn(|c| g.map(|g| sc.grid[3 + c][g])),
+                    colour: std::array::from_fn(|c| g.map(|g| colour[c][g])),
+                    opacity: std::array::from_fn(|c| g.map(|g| colour[3 + c][g])),
                     front: micro::majority(n.map(|n| lat.front[n])),
                     grow: sc.grow.cell(k, l),
                 };
@@ -172,11 +230,8 @@ impl Dice {
     ) {
         self.colour_grid(colours, sc, st);
         let Dims { nu, nv, ru, rv } = self.d;
-        let (mu, mv) = (nu / ru, nv / rv);
-        let (w, gw) = ((nu + 1) as usize, (mu + 1) as usize);
-        // The fractions of the sampling columns inside one shading cell.
-        sc.frac.clear();
-        sc.frac.extend((0..ru).map(|j| j as f32 / ru as f32));
+        let w = (nu + 1) as usize;
+        self.fractions(sc);
         let far_u = self.r.u1 == 1.0;
         let far_v = self.r.v1 == 1.0;
         let nk = nu as usize + usize::from(far_u);
@@ -193,34 +248,8 @@ impl Dice {
             }
         };
         for l in 0..nl {
-            let ll = (l / rv).min(mv - 1);
-            let j = l - ll * rv;
-            let t = j as f32 / rv as f32;
-            let (top, bottom) = ((ll as usize) * gw, (ll as usize + 1) * gw);
-            for c in 0..CHANNELS {
-                let g = &sc.grid[c];
-                // The row's colours at the shading columns: a shading row itself where
-                // the sampling row lies on one (exact), else linear between two.
-                let row = &mut sc.row[c];
-                row.clear();
-                if j == 0 {
-                    row.extend_from_slice(&g[top..top + gw]);
-                } else if l == nv {
-                    row.extend_from_slice(&g[bottom..bottom + gw]);
-                } else {
-                    row.extend(
-                        g[top..top + gw]
-                            .iter()
-                            .zip(&g[bottom..bottom + gw])
-                            .map(|(&a, &z)| a + (z - a) * t),
-                    );
-                }
-                // Then linear along the row within each shading cell (the far column is
-                // the last shading column itself); only the first `nk` are owned.
-                let out = &mut sc.out[c];
-                out.clear();
-                lattice::lerp_row(row, &sc.frac, out);
-            }
+            // Only the first `nk` of the row are owned.
+            self.colour_row(l, sc);
             st.interpolated += interpolated_per_row(l) as u64;
             let at = self.lat + l as usize * w;
             let q = at..at + nk;

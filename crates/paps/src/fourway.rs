@@ -45,7 +45,8 @@
 //!
 //! ## Micro-quads
 //! With [`Options::micro_quads`] the rates are the shading rate alone, no point is sent,
-//! and each leaf sends the quad of its corners instead of its coverage (see the
+//! and each leaf sends the quad of its corners instead of its coverage, or its four
+//! sub-quads through its nine points where its lines sag (a silhouette inside it; see the
 //! crate's `micro` module); under Sides 1 back-facing quads are dropped.
 
 use crate::drive::{ChunkOut, Sizes, Span, Spares, chunk_len, morton, pieces, unmorton, walk};
@@ -213,14 +214,19 @@ fn pass3(
                     stats.forced_leaves += 1;
                 }
                 let corners = cells.corners(k);
-                let nine = nine_xy(&corners, &p1.mids, base);
-                let f = p1.mids.point(base + 1);
                 if opts.micro_quads {
-                    let [a, b, c, d] = &corners;
-                    let quad = micro::of_points([a, b, c, d], f.front, micro::leaf_grow(&nine));
-                    micro::send(&mut batch.quads, &mut stats, opts.one_sided, &quad);
+                    let pts: [Point; 9] = std::array::from_fn(|q| {
+                        if q < E {
+                            corners[q]
+                        } else {
+                            p1.mids.point(base + q - E)
+                        }
+                    });
+                    micro::send_leaf(&mut batch.quads, &mut stats, opts.one_sided, &pts);
                     continue;
                 }
+                let nine = nine_xy(&corners, &p1.mids, base);
+                let f = p1.mids.point(base + 1);
                 let area = measure::leaf_area(&nine);
                 batch.coverage.push(
                     [f.x, f.y, f.z],

@@ -33,9 +33,34 @@
 //! plus the float slack of its end points, `2e-3 + 2.5e-7 · max(|x|, |y|)` pixels (f32
 //! rounding of positions and of the hider's edge tests). Values that cannot be measured
 //! (a point that maps to nothing) count as 0, so the grow is always finite.
+//!
+//! ## Silhouettes inside a piece
+//! Quads are chords, and on a primitive a few pixels across the chords between shading
+//! points fall visibly short of a curved outline: a quad that folds over a silhouette stops
+//! at its lattice points, `R (1 − cos δ/2)` inside the true edge (a sphere of radius
+//! 1.76 px, 6 × 4 shading cells, lost 17% of its area). So where a piece's chords sag more
+//! than [`SAG_TOL`] *and a silhouette crosses it* (its mapped points face both ways,
+//! [`straddles`]), it is cut finer than its shading, with the extra points mapped (not
+//! shaded) and coloured bilinearly from the shaded ones:
+//!
+//! - a dice keeps the sampling lattice the thesis's mode would give it at the true sampling
+//!   spacing `1 / max(PixelSamples)` and sends one quad per *sampling* cell (the `resize`
+//!   module decides, [`crate::optimised`] point 6 says how);
+//! - a leaf (one cell, within the shading spacing) whose lines through its nine points
+//!   sag ([`line_sags`]) is sent as its four sub-quads through those nine points
+//!   ([`send_leaf`]).
+//!
+//! The finer grid's interior edges are shared exactly and grow by 0; its boundary edges
+//! grow by the rule above, over its finer segments. Why only across a silhouette: inside
+//! a piece the quads share their chords, so a chord's sag costs coverage only where the
+//! lattice folds over itself; on the piece's boundary the grows above already cover it.
+//! The sag estimate alone would refine the tight rows round a pole of a large, gently
+//! curved cap, where nothing is lost. Pieces whose chords do not sag, or that face one
+//! way (large, flat or gently curved surfaces), keep one quad per shading cell.
 
 use crate::interface::{Quad, SentQuads};
-use crate::measure::{self, A, B, C, D, E, G, H, I};
+use crate::measure::{self, A, B, C, D, E, F, G, H, I};
+use crate::resize::SAG_TOL;
 use crate::soa::Point;
 use crate::stats::Stats;
 
@@ -102,6 +127,77 @@ pub(crate) fn chord_grow(p: [f32; 2], q: [f32; 2], m: [f32; 2]) -> f32 {
 pub(crate) fn leaf_grow(p: &[[f32; 2]; 9]) -> [f32; 4] {
     let edges = [(A, B, H), (B, D, G), (D, C, I), (C, A, E)];
     edges.map(|(a, b, m)| chord_grow(p[a], p[b], p[m]))
+}
+
+/// The largest sag of a piece's lines through its nine points (the distance of each
+/// line's middle point from its ends' chord, see [`sag`]): along u (a h b, e f g, c i d)
+/// and along v (a e c, h f i, b g d). A fold (the middle point beyond an end) counts by
+/// its distance from that end; uneven speed along a straight line is no sag.
+pub(crate) fn line_sags(p: &[[f32; 2]; 9]) -> [f32; 2] {
+    let most = |lines: [(usize, usize, usize); 3]| {
+        lines
+            .into_iter()
+            .map(|(a, m, b)| known(sag(p[a], p[b], p[m])))
+            .fold(0.0f32, f32::max)
+    };
+    [
+        most([(A, H, B), (E, F, G), (C, I, D)]),
+        most([(A, E, C), (H, F, I), (B, G, D)]),
+    ]
+}
+
+/// Does a silhouette cross the piece whose mapped points have these facings (some face
+/// front and some back)?
+pub(crate) fn straddles(front: impl IntoIterator<Item = bool>) -> bool {
+    let (mut any_front, mut any_back) = (false, false);
+    for f in front {
+        any_front |= f;
+        any_back |= !f;
+    }
+    any_front && any_back
+}
+
+/// The nine points of a leaf as its 2 × 2 grid, rows a h b, e f g, c i d.
+const LEAF_GRID: [[usize; 3]; 3] = [[A, H, B], [E, F, G], [C, I, D]];
+
+/// Sends a leaf (see the module docs): `pts` its corners with their colours and its mapped
+/// points e f g h i (their channels unused). Where its lines sag at most [`SAG_TOL`] or
+/// its nine points all face one way, the quad of its corners, facing as its centre f, its
+/// edges grown as one segment each; else its four sub-quads through the nine points, coloured bilinearly from the corners,
+/// each facing as its corners' majority, grown as a 2 × 2 grid's cells.
+pub(crate) fn send_leaf(out: &mut SentQuads, st: &mut Stats, one_sided: bool, pts: &[Point; 9]) {
+    let xy = pts.map(|p| p.xy());
+    let [su, sv] = line_sags(&xy);
+    if su.max(sv) <= SAG_TOL || !straddles(pts.iter().map(|p| p.front)) {
+        let corners = [&pts[A], &pts[B], &pts[C], &pts[D]];
+        send(
+            out,
+            st,
+            one_sided,
+            &of_points(corners, pts[F].front, leaf_grow(&xy)),
+        );
+        return;
+    }
+    let mut p = *pts;
+    let mids = measure::interpolate(&[A, B, C, D].map(|n| pts[n].ch));
+    for (q, ch) in (E..=I).zip(mids) {
+        p[q].ch = ch;
+    }
+    let mut grow = GridGrow::default();
+    grow.measure(|k, l| xy[LEAF_GRID[l][k]], (2, 2), edge_sags(&xy));
+    for l in 0..2 {
+        for k in 0..2 {
+            let g = &LEAF_GRID;
+            let n = [g[l][k], g[l][k + 1], g[l + 1][k], g[l + 1][k + 1]];
+            let front = majority(n.map(|n| p[n].front));
+            send(
+                out,
+                st,
+                one_sided,
+                &of_points(n.map(|n| &p[n]), front, grow.cell(k, l)),
+            );
+        }
+    }
 }
 
 /// The grows of one boundary row of points (a grid's side, in order), one per segment.
@@ -294,5 +390,100 @@ mod tests {
         let corner = g.cell(2, 1);
         assert_eq!((corner[0], corner[3]), (0.0, 0.0));
         assert!(corner[1] > 0.0 && corner[2] > 0.0);
+    }
+
+    /// A leaf folded over a silhouette along u: `x = 4 s u (1 − u)` goes out to s at
+    /// u = ½ and back, `y = h v`, front-facing where u < ½. Its corners' quad has no area;
+    /// its four sub-quads cover s h/2 each, the two on the front half front-facing, and
+    /// their shared edges (through the centre f) grow by 0. The same leaf facing one way
+    /// stays one quad.
+    #[test]
+    fn a_leaf_across_a_fold_sends_its_four_sub_quads() {
+        let (s, h) = (0.6f32, 0.8f32);
+        let uv = [
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (0.0, 1.0),
+            (1.0, 1.0),
+            (0.0, 0.5),
+            (0.5, 0.5),
+            (1.0, 0.5),
+            (0.5, 0.0),
+            (0.5, 1.0),
+        ];
+        let leaf = |one_way: bool| {
+            uv.map(|(u, v): (f32, f32)| Point {
+                x: 4.0 * s * u * (1.0 - u),
+                y: h * v,
+                z: 0.5,
+                front: one_way || u < 0.5,
+                ch: [u, v, 0.0, 1.0, 1.0, 1.0],
+            })
+        };
+        assert_eq!(line_sags(&leaf(false).map(|p| p.xy())), [s, 0.0]);
+        let (mut out, mut st) = (SentQuads::default(), Stats::default());
+        send_leaf(&mut out, &mut st, false, &leaf(false));
+        assert_eq!(out.len(), 4);
+        let quads: Vec<Quad> = (0..4).map(|k| out.get(k)).collect();
+        for q in &quads {
+            assert!((area(q) - f64::from(s * h / 2.0)).abs() < 1e-6, "{q:?}");
+            // Colours bilinear from the corners: (u, v) at every corner.
+            for n in 0..4 {
+                let (u, v) = (q.colour[0][n], q.colour[1][n]);
+                assert!((q.x[n] - 4.0 * s * u * (1.0 - u)).abs() < 1e-6);
+                assert!((q.y[n] - h * v).abs() < 1e-6);
+            }
+        }
+        let front: Vec<bool> = quads.iter().map(|q| q.front).collect();
+        assert_eq!(front, [true, false, true, false]);
+        assert!((st.front_area - f64::from(s * h)).abs() < 1e-6);
+        assert!((st.back_area - f64::from(s * h)).abs() < 1e-6);
+        // Cells (0, 0), (1, 0), (0, 1), (1, 1): edges ab, bd, dc, ca; inner ones are 0.
+        let inner = [
+            [false, true, true, false],
+            [false, false, true, true],
+            [true, true, false, false],
+            [true, false, false, true],
+        ];
+        for (q, inner) in quads.iter().zip(inner) {
+            for (g, inner) in q.grow.iter().zip(inner) {
+                assert_eq!(*g == 0.0, inner, "{q:?}");
+            }
+        }
+        let (mut out, mut st) = (SentQuads::default(), Stats::default());
+        send_leaf(&mut out, &mut st, false, &leaf(true));
+        assert_eq!((out.len(), st.front_area), (1, 0.0));
+    }
+
+    /// A flat leaf across a silhouette (the facing flips, the lines are straight: speed
+    /// along them varies) stays one quad.
+    #[test]
+    fn a_flat_leaf_stays_one_quad() {
+        let pts: [Point; 9] = std::array::from_fn(|n| {
+            let (u, v) = [
+                (0, 0),
+                (2, 0),
+                (0, 2),
+                (2, 2),
+                (0, 1),
+                (1, 1),
+                (2, 1),
+                (1, 0),
+                (1, 2),
+            ][n];
+            // Uneven speed: x at u = ½ is 0.3 of the way.
+            let x = [0.0f32, 0.3, 1.0][u];
+            Point {
+                x,
+                y: v as f32 * 0.5,
+                front: u == 0,
+                ..Point::default()
+            }
+        });
+        assert_eq!(line_sags(&pts.map(|p| p.xy())), [0.0, 0.0]);
+        let (mut out, mut st) = (SentQuads::default(), Stats::default());
+        send_leaf(&mut out, &mut st, false, &pts);
+        assert_eq!(out.len(), 1);
+        assert!((st.projected_area() - 1.0).abs() < 1e-6);
     }
 }

@@ -47,9 +47,16 @@
 //! 6. **Micro-quads** ([`Options::micro_quads`]): the sampling spacing is the shading
 //!    spacing, so a piece ends when it meets the shading rate and a dice is unrefined
 //!    (`ru = rv = 1`: its lattice is its mapped shading lattice, every point shaded or
-//!    filled along its uneven row). No point or coverage is sent: a dice sends one quad per
-//!    lattice cell, a leaf the quad of its corners, a remnant the polygon of its mapped
-//!    corners and the points where its edges leave what maps (the `remnant` module);
+//!    filled along its uneven row) — unless a silhouette crosses it (its mapped points
+//!    face both ways) and its chords sag (`resize::keeps_sampling_lattice`: the estimate
+//!    that maps the thesis mode's interior exactly, over the sampling refinement `resize`
+//!    gives it at the true spacing `1 / max(PixelSamples)`). Such a dice, on a small
+//!    curved primitive, keeps that finer lattice,
+//!    mapped exactly (not shaded: its shading lattice and shaded points are the unrefined
+//!    one's) and coloured bilinearly, so its quads follow the outline. No point or coverage
+//!    is sent: a dice sends one quad per lattice cell, a leaf the quad of its corners (its
+//!    four sub-quads where its lines sag, see the `micro` module), a remnant the polygon
+//!    of its mapped corners and the points where its edges leave what maps (the `remnant` module);
 //!    boundary edges grow by their chord sag (the crate's `micro` module). Ownership does not apply: the ending pieces' cells tile the u-v
 //!    square once, and every dice colours its whole lattice, its far column and row too.
 //!
@@ -332,27 +339,24 @@ fn push_outline(
     }
 }
 
-/// A leaf's Step 6: its owned corners, and its outline through its nine points as one
-/// coverage sample at its centre `f` (front-facing ones only under Sides 1). In micro-quad
-/// mode instead the quad of its corners, facing as its centre, its edges grown by their
-/// sags (see [`crate::micro`]).
+/// A leaf's Step 6, `pts` its corners (with colours) and its mapped points e f g h i: its
+/// owned corners, and its outline through its nine points as one coverage sample at its
+/// centre f (front-facing ones only under Sides 1). In micro-quad mode instead the quad of
+/// its corners, or its four sub-quads where its lines sag (see [`micro::send_leaf`]).
 fn emit_leaf(
     b: &mut SentBatch,
     st: &mut Stats,
     (r, opts): (&crate::UvRect, &Options),
-    corners: &[Point; 4],
-    nine: &[[f32; 2]; 9],
-    f: &Point,
+    pts: &[Point; 9],
 ) {
     st.leaves += 1;
     if opts.micro_quads {
-        let [a, bb, c, d] = corners;
-        let quad = micro::of_points([a, bb, c, d], f.front, micro::leaf_grow(nine));
-        micro::send(&mut b.quads, st, opts.one_sided, &quad);
+        micro::send_leaf(&mut b.quads, st, opts.one_sided, pts);
         return;
     }
-    send_owned_corners(b, st, (r, opts.one_sided), corners);
-    push_outline(b, st, opts.one_sided, nine, f);
+    let corners = [pts[A], pts[B], pts[C], pts[D]];
+    send_owned_corners(b, st, (r, opts.one_sided), &corners);
+    push_outline(b, st, opts.one_sided, &pts.map(|p| p.xy()), &pts[F]);
 }
 
 /// A primitive whose root is one leaf (a face of a fine mesh, see [`is_micro`]), sent at
@@ -391,7 +395,7 @@ fn send_if_one_leaf(
     }
     let mut send = |b: &mut SentBatch| {
         b.clear();
-        emit_leaf(b, stats, (&r, opts), corners, &xy, &mids.point(1));
+        emit_leaf(b, stats, (&r, opts), &nine_points(corners, &mids, 0));
         sink.receive(b);
     };
     // One batch per thread, reused: a fine mesh sends millions of these.
@@ -428,8 +432,8 @@ struct Plan<'a> {
     trim: usize,
 }
 
-/// A dice's sizes without sampling refinement (micro-quad mode: its sampling lattice is
-/// its shading lattice).
+/// A dice's sizes without sampling refinement (micro-quad mode, where its chords do not
+/// sag: its sampling lattice is its shading lattice).
 fn unrefined(d: Dims) -> Dims {
     let (mu, mv) = d.shading();
     Dims {
@@ -472,12 +476,15 @@ fn map_grids(plans: &mut [Plan<'_>], surface: &impl PixelSpaceSurface) -> Geo {
     grid
 }
 
+/// One chunk of pieces through Steps 2–7. `sp` are the Step 4 spacings, `sizing` those a
+/// dice's sampling lattice is resized at: `sp`, but in micro-quad mode the true sampling
+/// spacing ([`Options::pixel_spacings`]), for the dice whose chords sag.
 fn chunk(
     (c, spares): (&[Span<'_>], &Spares),
     surface: &impl PixelSpaceSurface,
     shader: &impl PointShader,
     opts: &Options,
-    sp: Spacings,
+    (sp, sizing): (Spacings, Spacings),
 ) -> ChunkOut {
     let mut st = Stats::default();
     // Step 3, then Step 2 for the survivors.
@@ -582,12 +589,9 @@ fn chunk(
                 y: &grid.y[q],
                 d,
             };
-            let (e, fallback) = resize::resize(&m, sp);
-            let (e, fallback) = if opts.micro_quads {
-                (unrefined(e), unrefined(fallback))
-            } else {
-                (e, fallback)
-            };
+            // Micro-quad mode sizes the sampling lattice at the true sampling spacing too:
+            // it is kept where the chords sag, below.
+            let (e, fallback) = resize::resize(&m, sizing);
             // Only a new shading lattice needs mapping: with the same one, its points (and
             // their u-v, k/n being correctly rounded) are those already mapped.
             if e.shading() != d.shading() {
@@ -623,11 +627,27 @@ fn chunk(
     for p in plans.iter_mut() {
         if let Some(d) = dims(p.kind) {
             let q = p.grid..p.grid + d.shading_points();
-            p.exact = resize::needs_exact(&resize::Mapped {
+            let m = resize::Mapped {
                 x: &grid.x[q.clone()],
                 y: &grid.y[q],
                 d,
-            });
+            };
+            p.exact = if opts.micro_quads {
+                // One quad per shading cell, but per sampling cell where the chords sag
+                // across a silhouette.
+                let pts = nine_points(&p.cells.corners(p.k), &mids, p.mid);
+                let front = grid.front[p.grid..p.grid + d.shading_points()].iter();
+                micro::straddles(front.copied().chain(pts.iter().map(|p| p.front)))
+                    && resize::keeps_sampling_lattice(&m, micro::line_sags(&pts.map(|p| p.xy())))
+            } else {
+                resize::needs_exact(&m)
+            };
+            let d = if opts.micro_quads && !p.exact {
+                unrefined(d)
+            } else {
+                d
+            };
+            p.kind = dice_kind(d);
             n_shade += d.shading_points();
             p.lat = n_lat;
             n_grid += d.shading_points();
@@ -756,9 +776,8 @@ fn chunk(
             Kind::Leaf { forced } => {
                 let (corners, r) = (cells.corners(k), cells.rect(k));
                 st.forced_leaves += u64::from(forced);
-                let nine = nine(&corners, &mids, p.mid);
-                let centre = mids.point(p.mid + 1);
-                emit_leaf(&mut b, &mut st, (&r, opts), &corners, &nine, &centre);
+                let pts = nine_points(&corners, &mids, p.mid);
+                emit_leaf(&mut b, &mut st, (&r, opts), &pts);
             }
             Kind::Split { su, sv, shade } => {
                 let corners = cells.corners(k);
@@ -886,8 +905,11 @@ pub(crate) fn run(
         window: opts.max_pieces.min(4 * WINDOW) / 4,
         chunk: CHUNK,
     };
+    let sizing = opts.pixel_spacings()?;
     walk(cells, sizes, sink, &mut stats, |_, chunks, spares| {
-        par_map(chunks, |c| chunk((c, spares), surface, shader, opts, sp))
+        par_map(chunks, |c| {
+            chunk((c, spares), surface, shader, opts, (sp, sizing))
+        })
     });
     Ok(stats)
 }

@@ -10,7 +10,9 @@
 //!   PixelSamples 2 2 that is 0.5 pixel. The maximum keeps the test isotropic (the eight sums
 //!   are isotropic distances, so one spacing is needed, and the finer one is the safe one).
 //!   In micro-quad mode ([`Options::micro_quads`]) the hider samples the quads itself, so the
-//!   sampling spacing is the shading spacing.
+//!   sampling spacing is the shading spacing: pieces end at the shading rate. Only a dice
+//!   whose chords sag (a small curved primitive's silhouette) is still cut at the true
+//!   sampling spacing, so that its quads follow the outline.
 
 use crate::error::PapsError;
 
@@ -92,13 +94,31 @@ pub const MAX_DEPTH: u8 = 30;
 pub struct Spacings {
     /// sqrt(ShadingRate).
     pub shading: f32,
-    /// 1 / max(xsamples, ysamples); the shading spacing in micro-quad mode.
+    /// 1 / max(xsamples, ysamples); the shading spacing in micro-quad mode (from
+    /// [`Options::spacings`]).
     pub sampling: f32,
 }
 
 impl Options {
-    /// Checks every field and derives the Step 4 spacings.
+    /// Checks every field and derives the Step 4 spacings (in micro-quad mode the sampling
+    /// spacing is the shading spacing).
     pub fn spacings(&self) -> Result<Spacings, PapsError> {
+        let sp = self.pixel_spacings()?;
+        // Micro-quad mode: PixelSamples belongs to the hider, the shading rate is all.
+        Ok(if self.micro_quads {
+            Spacings {
+                sampling: sp.shading,
+                ..sp
+            }
+        } else {
+            sp
+        })
+    }
+
+    /// Checks every field and derives the spacings with the sampling spacing
+    /// `1 / max(PixelSamples)` whatever the mode: micro-quad mode cuts a dice whose chords
+    /// sag into that lattice (see [`crate::optimised`], point 6).
+    pub(crate) fn pixel_spacings(&self) -> Result<Spacings, PapsError> {
         let sr = self.shading_rate;
         if !(sr.is_finite() && sr > 0.0) {
             return Err(PapsError::ShadingRate(sr));
@@ -114,12 +134,7 @@ impl Options {
             return Err(PapsError::MaxDepth(self.max_depth));
         }
         let shading = sr.sqrt();
-        // Micro-quad mode: PixelSamples belongs to the hider, the shading rate is all.
-        let sampling = if self.micro_quads {
-            shading
-        } else {
-            1.0 / px.max(py)
-        };
+        let sampling = 1.0 / px.max(py);
         if !(shading as f32).is_normal() {
             return Err(PapsError::ShadingRate(sr));
         }

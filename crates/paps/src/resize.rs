@@ -302,26 +302,53 @@ pub(crate) fn meets(m: &Mapped<'_>, sp: Spacings) -> bool {
 pub(crate) fn needs_exact(m: &Mapped<'_>) -> bool {
     let d = m.d;
     let (mu, mv) = d.shading();
-    let (mu, mv) = (mu as usize, mv as usize);
     let finite = m.x.iter().chain(m.y).all(|v| v.is_finite());
     if !finite || (mu < 2 && d.ru > 1) || (mv < 2 && d.rv > 1) {
         return true;
     }
+    let [su, sv] = interpolation_sags(m);
+    su.max(sv) > SAG_TOL
+}
+
+/// Micro-quad mode: does the dice keep its sampling lattice `m.d` (mapped exactly, one quad
+/// per sampling cell) instead of sending one quad per shading cell? When its chords sag:
+/// the estimate of [`needs_exact`] over the directions cut into sampling intervals, or,
+/// along such a direction with a single shading interval, `line_sags` (along u, along v:
+/// the piece's own lines through its nine points, `micro::line_sags`), above [`SAG_TOL`].
+/// Unlike [`needs_exact`], points that map to nothing count as no sag: the quads' concern
+/// is the silhouette, and a trimmed dice stays one quad per shading cell.
+pub(crate) fn keeps_sampling_lattice(m: &Mapped<'_>, line_sags: [f32; 2]) -> bool {
+    let d = m.d;
+    let (mu, mv) = d.shading();
+    let [su, sv] = interpolation_sags(m);
+    let su = if mu < 2 && d.ru > 1 { line_sags[0] } else { su };
+    let sv = if mv < 2 && d.rv > 1 { line_sags[1] } else { sv };
+    // `max` drops a NaN; two NaNs compare false.
+    su.max(sv) > SAG_TOL
+}
+
+/// The interpolation's estimated sag along u and along v: an eighth of the largest second
+/// difference along the shading rows (columns), for the directions cut into sampling
+/// intervals (0 for the others, and for a direction of a single shading interval).
+fn interpolation_sags(m: &Mapped<'_>) -> [f32; 2] {
+    let d = m.d;
+    let (mu, mv) = d.shading();
+    let (mu, mv) = (mu as usize, mv as usize);
     let second = |p: [f32; 2], q: [f32; 2], r: [f32; 2]| {
         dist([p[0] + r[0], p[1] + r[1]], [2.0 * q[0], 2.0 * q[1]])
     };
-    let mut sag = 0.0f32;
+    let (mut su, mut sv) = (0.0f32, 0.0f32);
     for l in 0..=mv {
         for k in 0..=mu {
             if d.ru > 1 && k > 0 && k < mu {
-                sag = sag.max(second(m.at(k - 1, l), m.at(k, l), m.at(k + 1, l)));
+                su = su.max(second(m.at(k - 1, l), m.at(k, l), m.at(k + 1, l)));
             }
             if d.rv > 1 && l > 0 && l < mv {
-                sag = sag.max(second(m.at(k, l - 1), m.at(k, l), m.at(k, l + 1)));
+                sv = sv.max(second(m.at(k, l - 1), m.at(k, l), m.at(k, l + 1)));
             }
         }
     }
-    sag / 8.0 > SAG_TOL
+    [su / 8.0, sv / 8.0]
 }
 
 #[cfg(test)]
@@ -447,5 +474,39 @@ mod tests {
         assert_eq!(resize(&m, SP), (d, d));
         assert!(needs_exact(&m));
         assert!(!meets(&m, SP));
+    }
+
+    /// Micro-quad mode keeps the sampling lattice of the tiny sphere (its chords sag) and
+    /// not that of the flat patch; a direction of one shading interval is judged by the
+    /// piece's own lines (where [`needs_exact`] maps it whatever), and a non-finite point
+    /// is no reason to refine.
+    #[test]
+    fn sampling_lattice_kept_only_where_chords_sag() {
+        let d = dims(6, 4, 4, 2);
+        let (x, y) = map(d, pole);
+        assert!(keeps_sampling_lattice(
+            &Mapped { x: &x, y: &y, d },
+            [0.0, 0.0]
+        ));
+        let f = |u: f64, v: f64| [7.9 * u, 4.0 * v];
+        let d = dims(4, 8, 4, 1);
+        let (x, y) = map(d, f);
+        assert!(!keeps_sampling_lattice(
+            &Mapped { x: &x, y: &y, d },
+            [0.0, 0.0]
+        ));
+        // One shading interval along u, cut in two: the lines through the nine points say.
+        let d = dims(1, 8, 2, 1);
+        let (x, y) = map(d, f);
+        let m = Mapped { x: &x, y: &y, d };
+        assert!(needs_exact(&m));
+        assert!(!keeps_sampling_lattice(&m, [SAG_TOL, 0.0]));
+        assert!(keeps_sampling_lattice(&m, [2.0 * SAG_TOL, 0.0]));
+        // The along-v line sag does not count where v is not cut (rv = 1).
+        assert!(!keeps_sampling_lattice(&m, [0.0, 1.0]));
+        let mut x = x;
+        x[3] = f32::NAN;
+        let m = Mapped { x: &x, y: &y, d };
+        assert!(needs_exact(&m) && !keeps_sampling_lattice(&m, [0.0, 0.0]));
     }
 }

@@ -565,3 +565,108 @@ fn circular_trim_vertices_lie_on_the_kept_side_and_crossings_on_the_circle() {
         assert!(on_circle > 200, "{on_circle} vertices on the circle");
     }
 }
+
+/// A sphere a few pixels across, seen from its pole (front-facing disk of area πr² over a
+/// back-facing one): its quads follow the silhouette, the equator, inside the u-v square.
+/// One quad per shading cell fell short by `r (1 − cos δ/2)` there (a sphere of radius
+/// 1.76 px: 17% of its area); the dice now keeps its sampling lattice, mapped, so the
+/// front quads cover πr² and all quads 2πr² within 2%. The shading is the same whatever
+/// PixelSamples (only the extra points are finer, and mapped, not shaded), and every
+/// corner lies on the surface at the u-v its colour says (bilinear colours are exact for
+/// the shader linear in u-v).
+#[test]
+fn small_spheres_follow_their_silhouettes() {
+    for r in [1.5, 1.76, 2.5, 4.0] {
+        let s = PoleSphere {
+            cx: 20.3,
+            cy: 20.7,
+            r,
+        };
+        let disk = std::f64::consts::PI * r * r;
+        let mut shaded = Vec::new();
+        for ps in [2.0, 4.0] {
+            let o = Options {
+                pixel_samples: (ps, ps),
+                ..micro(SplitMode::Optimised, 1.0, (40, 40))
+            };
+            let (qs, st) = run(&s, &o);
+            let front: f64 = qs.iter().filter(|q| q.front).map(area).sum();
+            let total: f64 = qs.iter().map(area).sum();
+            assert!(
+                (front - disk).abs() <= 0.02 * disk,
+                "r {r} ps {ps}: front {front} vs {disk}"
+            );
+            assert!(
+                (total - 2.0 * disk).abs() <= 0.02 * 2.0 * disk,
+                "r {r} ps {ps}: total {total} vs {}",
+                2.0 * disk
+            );
+            assert!((st.projected_area() - total).abs() < 1e-9 * total);
+            // Finer than the shading: more quads than shaded points.
+            assert!(st.quads > 2 * st.shaded, "r {r} ps {ps}: {st:?}");
+            shaded.push(st.shaded);
+            for q in &qs {
+                for n in 0..4 {
+                    let (u, v) = (f64::from(q.colour[0][n]), f64::from(q.colour[1][n]));
+                    let want = map_xy(&s, u, v);
+                    let off = (q.x[n] - want[0]).hypot(q.y[n] - want[1]);
+                    assert!(off < 1e-4, "r {r}: corner {n} of {q:?} {off} px off");
+                }
+            }
+            assert!(assert_grow_covers_sag(&s, &qs) > 0);
+        }
+        assert_eq!(shaded[0], shaded[1], "r {r}: the shading changed");
+    }
+}
+
+/// A spherical cap of radius 90 px seen from its pole, out to 0.35 π: gently curved, no
+/// silhouette (its rows round the pole are tight circles, but nothing folds).
+struct Cap(PoleSphere);
+
+impl PixelSpaceSurface for Cap {
+    fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
+        let v: Vec<f64> = v.iter().map(|v| 0.35 * v).collect();
+        self.0.map(u, &v, out)
+    }
+    fn bound(&self, r: paps::UvRect) -> paps::Bound3 {
+        self.0.bound(r)
+    }
+}
+
+/// Large flat or gently curved surfaces send exactly as many quads as before the curved
+/// silhouettes were followed (the counts measured then): their chords do not sag across
+/// a silhouette, so every dice keeps one quad per shading cell.
+#[test]
+fn smooth_surfaces_send_as_many_quads_as_before() {
+    let square = Square {
+        x0: 7.25,
+        y0: 3.5,
+        size: 60.0,
+    };
+    let cap = Cap(PoleSphere {
+        cx: 100.0,
+        cy: 100.0,
+        r: 90.0,
+    });
+    let disk = Disk {
+        cx: 100.0,
+        cy: 100.0,
+        r: 90.0,
+        power: 2,
+    };
+    let o = |mode| Options {
+        pixel_samples: (2.0, 2.0),
+        ..micro(mode, 1.0, (200, 200))
+    };
+    for (mode, want) in [
+        (SplitMode::Optimised, [3600, 22480, 29616]),
+        (SplitMode::FourWay, [16384, 177280, 170416]),
+    ] {
+        let counts = [
+            run(&square, &o(mode)).1.quads,
+            run(&cap, &o(mode)).1.quads,
+            run(&disk, &o(mode)).1.quads,
+        ];
+        assert_eq!(counts, want, "{mode:?}: square, cap, disk²");
+    }
+}
