@@ -479,6 +479,29 @@ fn map_grids(plans: &mut [Plan<'_>], surface: &impl PixelSpaceSurface) -> Geo {
 /// One chunk of pieces through Steps 2–7. `sp` are the Step 4 spacings, `sizing` those a
 /// dice's sampling lattice is resized at: `sp`, but in micro-quad mode the true sampling
 /// spacing ([`Options::pixel_spacings`]), for the dice whose chords sag.
+/// The finest spacing a micro-quad dice that folds over a silhouette is cut to (a fraction
+/// of the shading spacing): half. Why not the hider's `1 / max(PixelSamples)`: the
+/// tessellation would then change with PixelSamples, and at 4 × 4 or 8 × 8 a field of
+/// small spheres would send 30 to 100 times the quads for a last percent of their
+/// silhouettes' area. At half the shading spacing a sphere 3.5 px across is covered to
+/// within about 1% of πr² (paps' `small_spheres_follow_their_silhouettes`).
+pub const MICRO_REFINEMENT: f32 = 0.5;
+
+/// The spacings dice are sized by: the options' own, except that in micro-quad mode the
+/// sampling spacing (to which folding dice are cut) is [`MICRO_REFINEMENT`] of the
+/// shading spacing.
+fn refinement_spacings(opts: &Options) -> Result<Spacings, PapsError> {
+    let sp = opts.pixel_spacings()?;
+    Ok(if opts.micro_quads {
+        Spacings {
+            sampling: MICRO_REFINEMENT * sp.shading,
+            ..sp
+        }
+    } else {
+        sp
+    })
+}
+
 fn chunk(
     (c, spares): (&[Span<'_>], &Spares),
     surface: &impl PixelSpaceSurface,
@@ -905,7 +928,7 @@ pub(crate) fn run(
         window: opts.max_pieces.min(4 * WINDOW) / 4,
         chunk: CHUNK,
     };
-    let sizing = opts.pixel_spacings()?;
+    let sizing = refinement_spacings(opts)?;
     walk(cells, sizes, sink, &mut stats, |_, chunks, spares| {
         par_map(chunks, |c| {
             chunk((c, spares), surface, shader, opts, (sp, sizing))
