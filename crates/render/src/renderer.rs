@@ -549,10 +549,14 @@ impl Sink for Renderer {
             return Ok(());
         };
         let mut image = match world.hidden.take() {
+            // Its depths are camera-space z already.
             Some(hidden) => self.render_hidden(hidden),
-            None => world.scene.resolve(None),
+            None => {
+                let mut image = world.scene.resolve(None);
+                to_camera_depth(&mut image, &world.camera);
+                image
+            }
         };
-        to_camera_depth(&mut image, &world.camera);
         self.last_time = Some(TimeShares::of(&world.timing, world.clock.elapsed()));
         let o = &world.options;
         self.run_imager(&world, &mut image);

@@ -194,6 +194,7 @@ impl Bucket {
         source: u32,
     ) -> Result<()> {
         quads.check()?;
+        let held = self.sample_bounds();
         for q in 0..quads.len() {
             if !flags.two_sided && !quads.front[q] {
                 continue;
@@ -201,6 +202,10 @@ impl Bucket {
             let corner = |c: usize| [quads.x[q][c], quads.y[q][c]];
             let (a, b, c, d) = (corner(0), corner(1), corner(2), corner(3));
             let grow = quads.grow[q];
+            if !reaches(&[a, b, c, d], grow, held) {
+                // Filed under this bucket for a neighbour's margin, or not finite.
+                continue;
+            }
             // a→b→d→c: triangle a b d has the quad's edges ab and bd, a d c has dc and ca;
             // the diagonal a d is exact in both.
             let halves = [
@@ -212,26 +217,37 @@ impl Bucket {
                     continue;
                 };
                 let pick = |v: &[f32; 4]| [v[ids[0]], v[ids[1]], v[ids[2]]];
-                let shading = ShadingPlanes::new(&tri, quads, q, flags.smooth, pick);
-                self.cover(&tri, &shading, flags.matte, source);
+                self.cover(&tri, (quads, q, pick), flags, source);
             }
         }
         Ok(())
     }
 
-    /// Records the fragments of one triangle.
+    /// Records the fragments of one triangle of quad `q`. Its depth plane is made at once,
+    /// its colour and opacity planes only when a sample it covers is not hidden: most
+    /// triangles of small quads cover one sample or none.
     #[inline]
-    fn cover(&mut self, tri: &Triangle, shading: &ShadingPlanes, matte: bool, source: u32) {
+    fn cover(
+        &mut self,
+        tri: &Triangle,
+        (quads, q, pick): (&QuadBatch<'_>, usize, impl Fn(&[f32; 4]) -> [f32; 3]),
+        flags: SurfaceFlags,
+        source: u32,
+    ) {
         let origin = tri.origin();
+        let depth = tri.plane(pick(&quads.z[q]));
         let threshold = self.threshold;
         let store = &mut self.store;
+        let mut shading: Option<ShadingPlanes> = None;
         tri.for_each_covered(&self.grid, |sample, x, y| {
-            let z = shading.z.at(x, y, origin);
+            let z = depth.at(x, y, origin);
             // Behind the sample's opaque fragment, nothing needs shading.
             if !z.is_finite() || store.is_hidden(sample, z) {
                 return;
             }
-            let shade = shading.shade_at(x, y, origin, matte);
+            let planes = shading
+                .get_or_insert_with(|| ShadingPlanes::new(tri, quads, q, flags.smooth, &pick));
+            let shade = planes.shade_at(x, y, origin, flags.matte);
             let opaque = shade.opacity.iter().zip(&threshold).all(|(&o, &t)| o >= t);
             if opaque {
                 store.add_opaque(sample, z, shade);
@@ -308,11 +324,24 @@ impl Bucket {
     }
 }
 
+/// Whether a quad, its edges grown, may reach the box `held` of a bucket's samples
+/// (`false` for a quad that is not finite).
+fn reaches(corners: &[[f32; 2]; 4], grow: [f32; 4], held: [f32; 4]) -> bool {
+    let g = grow.iter().fold(0.0f32, |m, &v| m.max(v));
+    let (mut lo, mut hi) = ([f32::INFINITY; 2], [f32::NEG_INFINITY; 2]);
+    for p in corners {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    hi[0] + g >= held[0] && hi[1] + g >= held[1] && lo[0] - g <= held[2] && lo[1] - g <= held[3]
+}
+
 /// How a triangle's colour and opacity vary: planes through its corners (smooth), or the
-/// quad's corner means (constant); depth is always a plane.
+/// quad's corner means (constant). (Depth is always a plane, made apart.)
 #[derive(Debug, Clone, Copy)]
 struct ShadingPlanes {
-    z: Plane,
     /// Colour then opacity, per channel (smooth only).
     planes: Option<[Plane; 6]>,
     /// The constant colour then opacity (constant only).
@@ -325,7 +354,7 @@ impl ShadingPlanes {
         quads: &QuadBatch<'_>,
         q: usize,
         smooth: bool,
-        pick: impl Fn(&[f32; 4]) -> [f32; 3],
+        pick: &impl Fn(&[f32; 4]) -> [f32; 3],
     ) -> Self {
         let channels = [
             &quads.colour[0][q],
@@ -335,16 +364,13 @@ impl ShadingPlanes {
             &quads.opacity[1][q],
             &quads.opacity[2][q],
         ];
-        let z = tri.plane(pick(&quads.z[q]));
         if smooth {
             Self {
-                z,
                 planes: Some(channels.map(|v| tri.plane(pick(v)))),
                 constant: [0.0; 6],
             }
         } else {
             Self {
-                z,
                 planes: None,
                 constant: channels.map(|v| (v[0] + v[1] + v[2] + v[3]) * 0.25),
             }

@@ -166,7 +166,7 @@ fn sample_items(
         .par_iter()
         .map(|&k| {
             let item = &items[k];
-            let mut sink = QuadCollector::default();
+            let mut sink = QuadCollector::new(&frame.camera);
             let r = jobs[item.job].item_quads(&item.target, frame, cut, &mut sink);
             // Held until the item's last bucket row: no spare capacity.
             sink.quads.shrink_to_fit();
@@ -214,8 +214,8 @@ fn flags_of(job: &Job) -> SurfaceFlags {
     }
 }
 
-/// Copies a resolved bucket into the frame's image (depth as the thesis's scaled depth,
-/// [`film::FAR_Z`] where no sample was hit, as the other hiders leave it).
+/// Copies a resolved bucket into the frame's image (depth as camera-space z,
+/// [`film::FAR_Z`] where no sample was hit).
 fn write_pixels(image: &mut FloatImage, px: &BucketPixels) {
     let PixelRect { x0, y0, x1, .. } = px.rect;
     let width = image.width() as usize;

@@ -14,15 +14,37 @@ use crate::shading::DisplacedSurface;
 use crate::surface::PixelSurface;
 use crate::vars::PrimVars;
 
-/// The sampler's sink: every quad sent, in order.
-#[derive(Debug, Default)]
+/// The sampler's sink: every quad sent, in order, its depths turned from the thesis's
+/// scaled depth into camera-space z.
+///
+/// Why: under RISpec's default clipping (far = 1e38) scaled depth is about z / 1e38, so
+/// the depth differences across a micro-quad are subnormal floats, and every plane the
+/// hider fits through them ran a hundred times slower (two thirds of a frame of small
+/// spheres went to it). Camera-space z is what the depth displays want anyway.
+#[derive(Debug)]
 pub(crate) struct QuadCollector {
     pub quads: SentQuads,
+    /// The camera's near and far clipping distances.
+    near_far: (f64, f64),
+}
+
+impl QuadCollector {
+    pub(crate) fn new(camera: &geom::Camera) -> Self {
+        QuadCollector {
+            quads: SentQuads::default(),
+            near_far: camera.near_far(),
+        }
+    }
 }
 
 impl PointSink for QuadCollector {
     fn receive(&mut self, batch: &SentBatch) {
+        let start = self.quads.len();
         self.quads.extend_from(&batch.quads);
+        let (n, f) = self.near_far;
+        for z in &mut self.quads.z[start..] {
+            *z = z.map(|d| (n + f64::from(d) * (f - n)) as f32);
+        }
     }
 }
 
