@@ -29,6 +29,9 @@ pub(crate) mod items;
 mod route;
 mod sampling;
 
+use std::sync::Arc;
+
+use paps::SentQuads;
 use rayon::prelude::*;
 
 use film::{Bucket, BucketPixels, FloatImage, HiddenSettings, PixelRect, SurfaceFlags};
@@ -106,7 +109,7 @@ pub(crate) fn render(jobs: &[Job], frame: &FrameSetup, setup: &HiddenSetup) -> O
     let mut filed = Filed::new(&grid);
     let mut failed = vec![false; jobs.len()];
     let sample = |row: usize| match by_row.get(row) {
-        Some(which) => sample_items(which, &items, jobs, frame, &cut),
+        Some(which) => sample_items(which, &items, jobs, (frame, &cut), (&grid, row)),
         None => Vec::new(),
     };
     // Row r's buckets are resolved while the items first reaching row r + 1 are sampled
@@ -116,9 +119,9 @@ pub(crate) fn render(jobs: &[Job], frame: &FrameSetup, setup: &HiddenSetup) -> O
         for (k, r) in sampled {
             let job = items[k].job;
             match r {
-                Ok((sink, st)) => {
+                Ok((quads, routes, st)) => {
                     crate::parts::add_stats(&mut outcome.stats[job], &st, 0);
-                    filed.file(std::sync::Arc::new(sink.quads), job as u32, row);
+                    filed.file(quads, job as u32, routes);
                 }
                 Err(e) => {
                     if !std::mem::replace(&mut failed[job], true) {
@@ -151,16 +154,18 @@ pub(crate) fn render(jobs: &[Job], frame: &FrameSetup, setup: &HiddenSetup) -> O
     outcome
 }
 
-/// What sampling one item gives: its quads and statistics, or why it failed.
-type Sampled = Result<(QuadCollector, paps::Stats), String>;
+/// What sampling one item gives: its quads, where they go and its statistics, or why it
+/// failed.
+type Sampled = Result<(Arc<SentQuads>, route::Routes, paps::Stats), String>;
 
-/// Samples the items `which` (indices into `items`) in parallel; results in that order.
+/// Samples the items `which` (indices into `items`), all first reaching bucket row `row`,
+/// in parallel, and finds which buckets their quads reach; results in that order.
 fn sample_items(
     which: &[usize],
     items: &[Item],
     jobs: &[Job],
-    frame: &FrameSetup,
-    cut: &Cutting,
+    (frame, cut): (&FrameSetup, &Cutting),
+    (grid, row): (&BucketGrid, usize),
 ) -> Vec<(usize, Sampled)> {
     which
         .par_iter()
@@ -168,9 +173,14 @@ fn sample_items(
             let item = &items[k];
             let mut sink = QuadCollector::new(&frame.camera);
             let r = jobs[item.job].item_quads(&item.target, frame, cut, &mut sink);
-            // Held until the item's last bucket row: no spare capacity.
-            sink.quads.shrink_to_fit();
-            (k, r.map(|st| (sink, st)))
+            let sampled = r.map(|st| {
+                let mut quads = sink.quads;
+                // Held until the item's last bucket row: no spare capacity.
+                quads.shrink_to_fit();
+                let routes = route::route(grid, &quads, row);
+                (Arc::new(quads), routes, st)
+            });
+            (k, sampled)
         })
         .collect()
 }

@@ -96,34 +96,11 @@ impl Filed {
         }
     }
 
-    /// Files every finite quad of `quads` (from primitive `source`) under the buckets it
-    /// may reach, from row `row` on (the rows before are resolved: an item is sampled at
-    /// the first row its box reaches, so its quads reach no earlier one).
-    pub(crate) fn file(&mut self, quads: Arc<SentQuads>, source: u32, row: usize) {
-        let mut touched: Vec<usize> = Vec::new();
-        for k in 0..quads.len() {
-            let Some((cols, rows)) = self.grid.span(quad_box(&quads, k)) else {
-                continue;
-            };
-            for r in rows[0].max(row)..=rows[1] {
-                for c in cols[0]..=cols[1] {
-                    let b = r * self.grid.cols + c;
-                    let runs = &mut self.buckets[b];
-                    let fresh = runs.last().is_none_or(|(_, q, _)| !Arc::ptr_eq(q, &quads));
-                    if fresh {
-                        runs.push((source, quads.clone(), Vec::new()));
-                        touched.push(b);
-                    }
-                    if let Some((_, _, ks)) = runs.last_mut() {
-                        ks.push(k as u32);
-                    }
-                }
-            }
-        }
-        for b in touched {
-            if let Some((_, _, ks)) = self.buckets[b].last_mut() {
-                ks.shrink_to_fit();
-            }
+    /// Files an item's quads (from primitive `source`) under the buckets [`route`] found
+    /// for them.
+    pub(crate) fn file(&mut self, quads: Arc<SentQuads>, source: u32, routes: Routes) {
+        for (b, ks) in routes {
+            self.buckets[b].push((source, quads.clone(), ks));
         }
     }
 
@@ -135,6 +112,34 @@ impl Filed {
             .map(std::mem::take)
             .collect()
     }
+}
+
+/// Where an item's quads go: each bucket (by index) and the quads that reach it, in
+/// bucket order.
+pub(crate) type Routes = Vec<(usize, Vec<u32>)>;
+
+/// The buckets every finite quad of `quads` may reach, from row `row` on (the rows before
+/// are resolved: an item is sampled at the first row its box reaches, so its quads reach
+/// no earlier one). Run on the thread that sampled the item, so that the frame's one
+/// serial step, filing, only hands over lists.
+pub(crate) fn route(grid: &BucketGrid, quads: &SentQuads, row: usize) -> Routes {
+    let mut per: std::collections::BTreeMap<usize, Vec<u32>> = Default::default();
+    for k in 0..quads.len() {
+        let Some((cols, rows)) = grid.span(quad_box(quads, k)) else {
+            continue;
+        };
+        for r in rows[0].max(row)..=rows[1] {
+            for c in cols[0]..=cols[1] {
+                per.entry(r * grid.cols + c).or_default().push(k as u32);
+            }
+        }
+    }
+    per.into_iter()
+        .map(|(b, mut ks)| {
+            ks.shrink_to_fit();
+            (b, ks)
+        })
+        .collect()
 }
 
 /// Gathers the quads `ks` of `from` into `to` (cleared first), contiguous for film.
