@@ -33,6 +33,21 @@ pub const H: usize = 7;
 /// Midpoint of the bottom edge (v1).
 pub const I: usize = 8;
 
+/// The nine points' (u, v) on the unit square, in the order [`A`] … [`I`] (for tests that
+/// build a piece by hand).
+#[cfg(test)]
+pub(crate) const NINE_UV: [(f32, f32); 9] = [
+    (0.0, 0.0),
+    (1.0, 0.0),
+    (0.0, 1.0),
+    (1.0, 1.0),
+    (0.0, 0.5),
+    (0.5, 0.5),
+    (1.0, 0.5),
+    (0.5, 0.0),
+    (0.5, 1.0),
+];
+
 fn dist(p: [f32; 2], q: [f32; 2]) -> f32 {
     let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
     (dx * dx + dy * dy).sqrt()

@@ -400,17 +400,7 @@ mod tests {
     #[test]
     fn a_leaf_across_a_fold_sends_its_four_sub_quads() {
         let (s, h) = (0.6f32, 0.8f32);
-        let uv = [
-            (0.0, 0.0),
-            (1.0, 0.0),
-            (0.0, 1.0),
-            (1.0, 1.0),
-            (0.0, 0.5),
-            (0.5, 0.5),
-            (1.0, 0.5),
-            (0.5, 0.0),
-            (0.5, 1.0),
-        ];
+        let uv = crate::measure::NINE_UV;
         let leaf = |one_way: bool| {
             uv.map(|(u, v): (f32, f32)| Point {
                 x: 4.0 * s * u * (1.0 - u),

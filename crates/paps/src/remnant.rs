@@ -392,20 +392,10 @@ mod tests {
 
     /// The nine points of the unit square, colour channels u, v.
     fn nine(s: &Kept) -> [Point; 9] {
-        let uv = [
-            (0.0, 0.0),
-            (1.0, 0.0),
-            (0.0, 1.0),
-            (1.0, 1.0),
-            (0.0, 0.5),
-            (0.5, 0.5),
-            (1.0, 0.5),
-            (0.5, 0.0),
-            (0.5, 1.0),
-        ];
+        let uv = crate::measure::NINE_UV;
         let mut g = Geo::with_capacity(9);
         for (u, v) in uv {
-            g.push_uv(u, v);
+            g.push_uv(f64::from(u), f64::from(v));
         }
         g.map(s);
         std::array::from_fn(|k| {

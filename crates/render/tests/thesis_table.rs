@@ -81,30 +81,28 @@ fn fourway_table_has_the_thesis_shape() {
     assert!(dir.path().join("donut.tiff").exists());
 }
 
-#[test]
-fn the_thesis_compositing_samples_at_the_default_pixel_samples() {
+/// Renders the appendix RIB with `extra` options and checks both patches' tables: 4⁰ …
+/// 4^(loops − 1) pieces, then the flower patch's `flower_tail` and a final 0 (the santa
+/// patch ends one loop earlier, with 0).
+fn check_exact_table(extra: &str, loops: u32, flower_tail: usize) {
     let dir = tempfile::tempdir().unwrap();
-    let r = common::render_in(dir.path(), &donut_rib_with("Hider \"zbuffer\""));
+    let r = common::render_in(dir.path(), &donut_rib_with(extra));
     let stats = r.stats();
     println!("{}", render::format_table(stats));
-    let powers: Vec<usize> = (0..9).map(|k| 4usize.pow(k)).collect();
+    let powers: Vec<usize> = (0..loops).map(|k| 4usize.pow(k)).collect();
     let santa: Vec<usize> = powers.iter().copied().chain([0]).collect();
-    let flowers: Vec<usize> = powers.iter().copied().chain([53296, 0]).collect();
+    let flowers: Vec<usize> = powers.iter().copied().chain([flower_tail, 0]).collect();
     assert_eq!(stats.len(), 2);
     assert_eq!(stats[0].sampling.pieces_per_loop, santa, "santa patch");
     assert_eq!(stats[1].sampling.pieces_per_loop, flowers, "flower patch");
 }
 
 #[test]
+fn the_thesis_compositing_samples_at_the_default_pixel_samples() {
+    check_exact_table("Hider \"zbuffer\"", 9, 53296);
+}
+
+#[test]
 fn one_pixel_sample_gives_the_thesis_table_exactly() {
-    let dir = tempfile::tempdir().unwrap();
-    let r = common::render_in(dir.path(), &donut_rib_with("PixelSamples 1 1"));
-    let stats = r.stats();
-    println!("{}", render::format_table(stats));
-    let powers: Vec<usize> = (0..8).map(|k| 4usize.pow(k)).collect();
-    let santa: Vec<usize> = powers.iter().copied().chain([0]).collect();
-    let flowers: Vec<usize> = powers.iter().copied().chain([13280, 0]).collect();
-    assert_eq!(stats.len(), 2);
-    assert_eq!(stats[0].sampling.pieces_per_loop, santa, "santa patch");
-    assert_eq!(stats[1].sampling.pieces_per_loop, flowers, "flower patch");
+    check_exact_table("PixelSamples 1 1", 8, 13280);
 }
