@@ -400,7 +400,7 @@ mod tests {
         g.map(s);
         std::array::from_fn(|k| {
             let mut p = g.point(k);
-            p.ch = [uv[k].0 as f32, uv[k].1 as f32, 0.5, 1.0, 1.0, 1.0];
+            p.ch = [uv[k].0, uv[k].1, 0.5, 1.0, 1.0, 1.0];
             p
         })
     }
