@@ -528,13 +528,11 @@ fn facevarying_colours_break_along_a_shared_edge() {
     }
 }
 
-/// Measured: every pixel of column 32 (x ∈ [0, 1/16], covered by the right quad only) is
-/// (0, ⅔, ⅓): the left quad's shading points on the shared edge x = 0 fall into it, one
-/// column of blue points against the right quad's two columns of green. Pixel colour is an
-/// average over points, not over covered area, so a colour discontinuity on a pixel edge
-/// leaks a third into the pixel beyond it.
+/// Column 32 (x ∈ [0, 1/16]) is covered by the right quad only. The thesis's object image
+/// coloured it (0, ⅔, ⅓): the left quad's shading points on the shared edge x = 0 fell into
+/// it, a pixel's colour being an average over points. The hidden hider gives each subpixel
+/// sample to exactly one micro-quad (the edge rule), so nothing leaks.
 #[test]
-#[ignore = "renderer: points on a shared edge that lies on a pixel edge colour the pixel beyond it (⅓ leak)"]
 fn facevarying_colours_do_not_leak_past_a_shared_edge_on_a_pixel_edge() {
     let img = facevarying_quads();
     for j in 9..56 {
