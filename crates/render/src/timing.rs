@@ -184,18 +184,24 @@ mod tests {
 
     #[test]
     fn nested_spans_are_not_counted_twice() {
+        // Against the whole span's own wall time rather than fixed bounds, so that a loaded
+        // machine (sleeps that overrun) cannot fail it: counted twice, the inner 40 ms
+        // would make the two parts add up to more than the whole.
         let t = Timing::default();
+        let start = Instant::now();
         t.time(Part::Filtering, || {
             std::thread::sleep(Duration::from_millis(20));
             t.time(Part::Shading, || {
                 std::thread::sleep(Duration::from_millis(40))
             });
         });
+        let whole = start.elapsed();
         let (f, s) = (t.get(Part::Filtering), t.get(Part::Shading));
         assert!(s >= Duration::from_millis(40), "{s:?}");
+        assert!(f >= Duration::from_millis(20), "{f:?}");
         assert!(
-            f >= Duration::from_millis(20) && f < Duration::from_millis(40),
-            "filtering {f:?} includes the nested shading"
+            f + s <= whole,
+            "filtering {f:?} + shading {s:?} exceed the whole {whole:?}: counted twice"
         );
     }
 
