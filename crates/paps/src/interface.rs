@@ -367,54 +367,49 @@ impl SentQuads {
         self.x.is_empty()
     }
 
+    /// The per-quad float columns (x, y, z, grow, colour r g b, opacity r g b), in one
+    /// fixed order, for the operations that treat every column alike.
+    fn columns(&mut self) -> [&mut Vec<[f32; 4]>; 10] {
+        let [r, g, b] = &mut self.colour;
+        let [or, og, ob] = &mut self.opacity;
+        [
+            &mut self.x,
+            &mut self.y,
+            &mut self.z,
+            &mut self.grow,
+            r,
+            g,
+            b,
+            or,
+            og,
+            ob,
+        ]
+    }
+
     /// Removes every quad, keeping the allocations (for reuse).
     pub fn clear(&mut self) {
-        for v in [&mut self.x, &mut self.y, &mut self.z, &mut self.grow] {
-            v.clear();
-        }
-        for c in 0..3 {
-            self.colour[c].clear();
-            self.opacity[c].clear();
-        }
+        self.columns().into_iter().for_each(|c| c.clear());
         self.front.clear();
     }
 
     /// Appends a copy of every quad of `other`, keeping order.
     pub fn extend_from(&mut self, other: &SentQuads) {
-        self.x.extend_from_slice(&other.x);
-        self.y.extend_from_slice(&other.y);
-        self.z.extend_from_slice(&other.z);
-        for c in 0..3 {
-            self.colour[c].extend_from_slice(&other.colour[c]);
-            self.opacity[c].extend_from_slice(&other.opacity[c]);
-        }
-        self.front.extend_from_slice(&other.front);
-        self.grow.extend_from_slice(&other.grow);
+        let mut from = other.clone();
+        self.append(&mut from);
     }
 
     /// Frees the spare capacity (for quads that are held a while).
     pub fn shrink_to_fit(&mut self) {
-        for v in [&mut self.x, &mut self.y, &mut self.z, &mut self.grow] {
-            v.shrink_to_fit();
-        }
-        for c in 0..3 {
-            self.colour[c].shrink_to_fit();
-            self.opacity[c].shrink_to_fit();
-        }
+        self.columns().into_iter().for_each(|c| c.shrink_to_fit());
         self.front.shrink_to_fit();
     }
 
     /// Appends every quad of `other`, keeping order.
     pub fn append(&mut self, other: &mut SentQuads) {
-        self.x.append(&mut other.x);
-        self.y.append(&mut other.y);
-        self.z.append(&mut other.z);
-        for c in 0..3 {
-            self.colour[c].append(&mut other.colour[c]);
-            self.opacity[c].append(&mut other.opacity[c]);
+        for (to, from) in self.columns().into_iter().zip(other.columns()) {
+            to.append(from);
         }
         self.front.append(&mut other.front);
-        self.grow.append(&mut other.grow);
     }
 
     /// Pushes one quad.

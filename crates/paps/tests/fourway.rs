@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Disk, NoCull, Recorder, Square, Torus, UvShader};
+use common::{Disk, NoCull, Recorder, Square, Torus, UvShader, sample_in_pool};
 use paps::{BoxImage, Options, PapsError, SplitMode, sample};
 
 fn opts(ps: f64, frame: (u32, u32)) -> Options {
@@ -263,20 +263,12 @@ fn identical_sends_with_one_or_four_threads() {
         sweep: 4.0,
     };
     let run = |threads: usize, (mode, one_sided): (SplitMode, bool)| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let mut rec = Recorder::default();
-            let o = Options {
-                mode,
-                one_sided,
-                ..opts(2.0, (40, 50))
-            };
-            let st = sample(&torus, &UvShader, &mut rec, &o).unwrap();
-            (rec, st)
-        })
+        let o = Options {
+            mode,
+            one_sided,
+            ..opts(2.0, (40, 50))
+        };
+        sample_in_pool(threads, &torus, &o)
     };
     let modes = [
         (SplitMode::FourWay, false),

@@ -7,7 +7,7 @@ mod common;
 
 use std::collections::HashMap;
 
-use common::{Disk, PoleSphere, Recorder, Square, Torus, UvShader, options};
+use common::{Disk, PoleSphere, Recorder, Square, Torus, UvShader, options, sample_in_pool};
 use paps::{
     Options, PixelOut, PixelSpaceSurface, Quad, SplitMode, Stats, UniformGrid, sample,
     sample_uniform,
@@ -209,12 +209,7 @@ fn assert_grow_covers_sag(s: &impl PixelSpaceSurface, qs: &[Quad]) -> usize {
 
 #[test]
 fn boundary_edges_grow_at_least_by_their_sag() {
-    let disk = |r: f64, power: i32| Disk {
-        cx: 120.0,
-        cy: 110.0,
-        r,
-        power,
-    };
+    let disk = |r: f64, power: i32| Disk::new(120.0, 110.0, r, power);
     let torus = Torus {
         cx: 120.0,
         cy: 110.0,
@@ -253,12 +248,7 @@ fn boundary_edges_grow_at_least_by_their_sag() {
 /// chords' shortfall (`θ² / 12` of the area for chords of angle θ, below 0.1% here).
 #[test]
 fn a_disk_is_covered() {
-    let d = Disk {
-        cx: 120.0,
-        cy: 110.0,
-        r: 100.0,
-        power: 1,
-    };
+    let d = Disk::new(120.0, 110.0, 100.0, 1);
     for mode in MODES {
         let (qs, st) = run(&d, &micro(mode, 1.0, (240, 220)));
         let total: f64 = qs.iter().map(area).sum();
@@ -373,15 +363,7 @@ fn identical_quads_with_one_or_two_threads() {
         sweep: 4.0,
     };
     let run = |threads: usize, mode: SplitMode| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let mut rec = Recorder::default();
-            let st = sample(&torus, &UvShader, &mut rec, &micro(mode, 0.5, (120, 110))).unwrap();
-            (rec, st)
-        })
+        sample_in_pool(threads, &torus, &micro(mode, 0.5, (120, 110)))
     };
     for mode in MODES {
         let (a, sa) = run(1, mode);
@@ -395,12 +377,7 @@ fn identical_quads_with_one_or_two_threads() {
 /// Without the flag nothing is sent as quads.
 #[test]
 fn no_quads_without_the_flag() {
-    let d = Disk {
-        cx: 50.0,
-        cy: 50.0,
-        r: 40.0,
-        power: 1,
-    };
+    let d = Disk::new(50.0, 50.0, 40.0, 1);
     for mode in MODES {
         let mut rec = Recorder::default();
         let st = sample(&d, &UvShader, &mut rec, &options(mode, 2.0, (100, 100))).unwrap();
@@ -648,12 +625,7 @@ fn smooth_surfaces_send_as_many_quads_as_before() {
         cy: 100.0,
         r: 90.0,
     });
-    let disk = Disk {
-        cx: 100.0,
-        cy: 100.0,
-        r: 90.0,
-        power: 2,
-    };
+    let disk = Disk::new(100.0, 100.0, 90.0, 2);
     let o = |mode| Options {
         pixel_samples: (2.0, 2.0),
         ..micro(mode, 1.0, (200, 200))

@@ -88,6 +88,31 @@ pub struct Disk {
     pub power: i32,
 }
 
+impl Disk {
+    /// The disk of radius `r` about (cx, cy), v to the power `power` along its radius.
+    pub const fn new(cx: f64, cy: f64, r: f64, power: i32) -> Self {
+        Disk { cx, cy, r, power }
+    }
+}
+
+/// Samples `surface` adaptively under `opts` in a rayon pool of `threads` threads, with
+/// [`UvShader`]: everything it sent, and its statistics.
+pub fn sample_in_pool(
+    threads: usize,
+    surface: &impl PixelSpaceSurface,
+    opts: &Options,
+) -> (Recorder, paps::Stats) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut rec = Recorder::default();
+        let st = paps::sample(surface, &UvShader, &mut rec, opts).unwrap();
+        (rec, st)
+    })
+}
+
 impl PixelSpaceSurface for Disk {
     fn map(&self, u: &[f64], v: &[f64], out: PixelOut<'_>) {
         for k in 0..u.len() {
