@@ -262,16 +262,19 @@ fn a_disk_is_covered() {
     }
 }
 
+/// A torus seen edge-on enough to fold over itself: both facings, silhouettes inside.
+const FOLDED_TORUS: Torus = Torus {
+    cx: 60.0,
+    cy: 55.0,
+    big_r: 30.0,
+    small_r: 12.0,
+    sweep: 4.0,
+};
+
 /// Sides 1 sends exactly the front-facing quads of Sides 2, and no back-facing one.
 #[test]
 fn sides_1_sends_no_back_facing_quad() {
-    let torus = Torus {
-        cx: 60.0,
-        cy: 55.0,
-        big_r: 30.0,
-        small_r: 12.0,
-        sweep: 4.0,
-    };
+    let torus = FOLDED_TORUS;
     let uniform = |one_sided: bool| {
         let mut rec = Recorder::default();
         let o = Options {
@@ -355,13 +358,7 @@ fn uniform_sampler_sends_one_quad_per_cell() {
 /// The same quads in the same order with 1 or 2 threads.
 #[test]
 fn identical_quads_with_one_or_two_threads() {
-    let torus = Torus {
-        cx: 60.0,
-        cy: 55.0,
-        big_r: 30.0,
-        small_r: 12.0,
-        sweep: 4.0,
-    };
+    let torus = FOLDED_TORUS;
     let run = |threads: usize, mode: SplitMode| {
         sample_in_pool(threads, &torus, &micro(mode, 0.5, (120, 110)))
     };
